@@ -1,0 +1,974 @@
+"""Shock pulse shapes: the acceleration ``a(t)`` [m/s^2] the switch housing feels.
+
+Every pulse has a ``peak`` [m/s^2], a ``width`` (duration) [s] and a ``start`` [s]; any numeric
+field may be a float or an array (arrays broadcast against each other like numpy, so one pulse
+object can describe a whole batch of pulses). The acceleration is zero outside the half-open
+interval ``[start, start + width)``.
+
+Each shape is, piece by piece, a constant plus a ramp plus one sinusoid,
+
+.. math::
+
+    a(t) = c_0 + c_1 \\tau + s \\sin(\\omega \\tau) + c \\cos(\\omega \\tau),
+    \\qquad \\tau = t - t_j, \\quad t_j \\le t < t_{j+1},
+
+and :meth:`Pulse.forcing` returns those pieces as a :class:`gswitch.engine.forcing.Forcing`,
+which the engine integrates in closed form.
+
+Shapes (``kind`` is the CLI name): half-sine, haversine, rectangular, symmetric triangle, initial-
+and terminal-peak sawtooth, trapezoid (rise, dwell, fall) and tabulated (measured samples, linear
+between them). Standard shock-test pulses: MIL-STD-810H Method 516.8 (terminal-peak sawtooth,
+trapezoid, half-sine); IEC 60068-2-27:2008 (half-sine, trapezoid, sawtooth); C. M. Harris, A. G.
+Piersol, *Harris' Shock and Vibration Handbook*, 5th ed., McGraw-Hill 2002, ch. 8 (shock spectra
+of these pulses). Source of the model: gswitch DESIGN.md section 2; Cui et al., Micromachines
+2025, 16, 459 (half-sine, Eq. 2).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import re
+from dataclasses import dataclass, field, fields, replace
+from pathlib import Path
+from typing import Any, ClassVar
+
+import numpy as np
+
+from .engine.forcing import Forcing
+from .errors import InputError, check_array
+
+__all__ = [
+    "G",
+    "Pulse",
+    "HalfSine",
+    "Haversine",
+    "Rectangular",
+    "Triangle",
+    "InitialPeakSawtooth",
+    "TerminalPeakSawtooth",
+    "Trapezoid",
+    "Tabulated",
+    "SHAPES",
+    "get_shape",
+]
+
+#: Standard gravity [m/s^2] (3rd CGPM, 1901; exact by definition).
+G = 9.80665
+
+Array = np.ndarray | float
+
+
+def _out(value: np.ndarray) -> Array:
+    """Return a 0-d result as a Python float, else the array."""
+    value = np.asarray(value, dtype=float)
+    return float(value) if value.ndim == 0 else value
+
+
+class Pulse:
+    """Base class of the pulse shapes (frozen dataclasses of SI floats or arrays).
+
+    Subclasses define the class attributes ``kind`` (CLI name) and ``_units`` (numeric field ->
+    SI unit) and the methods ``_value`` (closed form inside the pulse), ``_pieces`` (the forcing
+    pieces) and ``impulse``.
+    """
+
+    #: Name of the shape on the command line and in study files.
+    kind: ClassVar[str] = ""
+    #: Numeric fields and their SI units (the fields that broadcast and can be swept).
+    _units: ClassVar[dict[str, str]] = {"peak": "m/s^2", "width": "s", "start": "s"}
+
+    # ------------------------------------------------------------------ validation helpers
+    def _check_fields(self, rules: dict[str, dict[str, bool]]) -> None:
+        name = type(self).__name__
+        for key, rule in rules.items():
+            value = check_array(f"{name}.{key}", getattr(self, key), unit=self._units[key], **rule)
+            object.__setattr__(self, key, value)
+        self._check_broadcast()
+
+    def _check_broadcast(self) -> None:
+        shapes = {k: np.shape(v) for k, v in self.numeric().items()}
+        try:
+            np.broadcast_shapes(*shapes.values())
+        except ValueError:
+            desc = ", ".join(f"{k} {s}" for k, s in shapes.items())
+            raise InputError(
+                f"{type(self).__name__}: parameter shapes do not broadcast together: {desc}"
+            ) from None
+
+    # ------------------------------------------------------------------ common API
+    def numeric(self) -> dict[str, Array]:
+        """Numeric fields (name -> float or array): the parameters that broadcast."""
+        return {k: getattr(self, k) for k in self._units}
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Broadcast shape of the numeric fields (``()`` for a single pulse)."""
+        return np.broadcast_shapes(*(np.shape(v) for v in self.numeric().values()))
+
+    @property
+    def duration(self) -> Array:
+        """Duration of the pulse [s] (same as ``width``)."""
+        return self.width
+
+    @property
+    def end(self) -> Array:
+        """Time the pulse ends [s]: ``start + width``; the acceleration is zero from then on."""
+        return _out(np.broadcast_to(np.add(self.start, self.width), self.shape))
+
+    def replace(self, **changes: Any) -> Pulse:
+        """A copy with some fields changed (validated again).
+
+        Raises
+        ------
+        InputError
+            When a name is not a field of this shape.
+        """
+        known = [f.name for f in fields(self) if f.init]  # type: ignore[arg-type]
+        unknown = sorted(set(changes) - set(known))
+        if unknown:
+            raise InputError(
+                f"{type(self).__name__} has no field {unknown[0]!r}; fields are {known}"
+            )
+        return replace(self, **changes)  # type: ignore[type-var]
+
+    def __eq__(self, other: object) -> bool:
+        if type(other) is not type(self):
+            return NotImplemented
+        return all(
+            np.array_equal(getattr(self, f.name), getattr(other, f.name), equal_nan=True)
+            if getattr(self, f.name) is not None and getattr(other, f.name) is not None
+            else getattr(self, f.name) is getattr(other, f.name)
+            for f in fields(self)  # type: ignore[arg-type]
+            if f.compare
+        )
+
+    def __hash__(self) -> int:
+        parts = []
+        for f in fields(self):  # type: ignore[arg-type]
+            v = getattr(self, f.name)
+            if f.compare and v is not None:
+                arr = np.asarray(v, dtype=float)
+                parts.append((f.name, arr.shape, arr.tobytes()))
+        return hash((type(self).__name__, tuple(parts)))
+
+    def _broadcast(self, shape: tuple[int, ...]) -> dict[str, np.ndarray]:
+        return {
+            k: np.broadcast_to(np.asarray(v, dtype=float), shape) for k, v in self.numeric().items()
+        }
+
+    def __call__(self, t: Any) -> Array:
+        """Acceleration [m/s^2] at times ``t`` [s].
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times [s], any shape ``T``.
+
+        Returns
+        -------
+        float or ndarray
+            Shape ``S + T`` where ``S = self.shape``: every pulse of the batch evaluated at every
+            time (``parameters[..., None]`` broadcast against ``t.ravel()``, reshaped). Zero
+            outside ``[start, end)``. A float when both ``S`` and ``T`` are ``()``.
+        """
+        t = np.asarray(t, dtype=float)
+        shape = self.shape
+        p = {k: v[..., None] for k, v in self._broadcast(shape).items()}
+        tf = t.ravel()
+        start = p["start"]
+        begin, end = self._support(p)
+        inside = (tf >= begin) & (tf < end)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            value = self._value(tf - start, p)
+        out = np.where(inside, value, 0.0)
+        return _out(out.reshape(shape + t.shape))
+
+    def _support(self, p: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+        """Absolute first and last edge, computed exactly as in :meth:`forcing`."""
+        return p["start"], p["start"] + p["width"]
+
+    def forcing(self, shape: tuple[int, ...] | None = None) -> Forcing:
+        """Piecewise coefficients of the pulse for the engine.
+
+        Parameters
+        ----------
+        shape : tuple of int, optional
+            Batch shape to broadcast the pulse parameters to (default ``self.shape``), e.g. the
+            broadcast shape of a switch and a pulse. ``self.shape`` must broadcast to it.
+
+        Returns
+        -------
+        Forcing
+            ``n = prod(shape)`` cases (C order) with absolute edges ``(n, p + 1)`` [s] and
+            coefficients ``c0, c1, s, c, w`` of shape ``(n, p)``; it reproduces ``self(t)``.
+
+        Raises
+        ------
+        InputError
+            When the pulse parameters do not broadcast to ``shape``.
+        """
+        shape = self._target_shape(shape)
+        n = math.prod(shape)
+        p = {k: v.reshape(n) for k, v in self._broadcast(shape).items()}
+        edges_rel, coeffs = self._pieces(p)
+        edges = np.stack([p["start"] + e for e in edges_rel], axis=1)
+        cols = [
+            np.stack([np.broadcast_to(np.asarray(pc[k], dtype=float), (n,)) for pc in coeffs], 1)
+            if coeffs
+            else np.zeros((n, 0))
+            for k in range(5)
+        ]
+        return Forcing(np.ascontiguousarray(edges), *(np.ascontiguousarray(c) for c in cols))
+
+    def _target_shape(self, shape: Any) -> tuple[int, ...]:
+        target = self.shape if shape is None else tuple(int(k) for k in np.atleast_1d(shape))
+        try:
+            ok = np.broadcast_shapes(self.shape, target) == target
+        except ValueError:
+            ok = False
+        if not ok:
+            raise InputError(
+                f"{type(self).__name__}.forcing: pulse shape {self.shape} does not broadcast "
+                f"to the batch shape {target}"
+            )
+        return target
+
+    # ------------------------------------------------------------------ per-shape hooks
+    def _value(self, tau: np.ndarray, p: dict[str, np.ndarray]) -> np.ndarray:
+        raise NotImplementedError
+
+    def _pieces(self, p: dict[str, np.ndarray]) -> tuple[list, list]:
+        """Relative edges (list of ``p + 1`` arrays, first 0, last ``width``) and per-piece
+        ``(c0, c1, s, c, w)`` tuples."""
+        raise NotImplementedError
+
+    @property
+    def impulse(self) -> Array:
+        """Velocity change ``integral a(t) dt`` [m/s] (closed form)."""
+        raise NotImplementedError
+
+    def _shaped(self, value: Any) -> Array:
+        return _out(np.broadcast_to(np.asarray(value, dtype=float), self.shape))
+
+
+_STANDARD_RULES = {"peak": {}, "width": {"positive": True}, "start": {}}
+
+
+@dataclass(frozen=True, eq=False)
+class HalfSine(Pulse):
+    """Half-sine pulse.
+
+    .. math:: a(t) = a_0 \\sin(\\pi \\tau / t_0), \\quad \\tau = t - t_s \\in [0, t_0)
+
+    Parameters
+    ----------
+    peak : float or array_like
+        Peak acceleration ``a0`` [m/s^2] (any sign).
+    width : float or array_like
+        Duration ``t0`` [s], > 0.
+    start : float or array_like
+        Start time ``ts`` [s].
+
+    Notes
+    -----
+    Impulse ``2 a0 t0 / pi``. Source: Cui et al., Micromachines 2025, 16, 459, Eq. (2);
+    IEC 60068-2-27.
+
+    Examples
+    --------
+    >>> round(HalfSine(peak=300 * G, width=1e-3)(0.5e-3) / G, 6)
+    300.0
+    """
+
+    peak: Array
+    width: Array
+    start: Array = 0.0
+    kind: ClassVar[str] = "half-sine"
+
+    def __post_init__(self) -> None:
+        self._check_fields(_STANDARD_RULES)
+
+    def _value(self, tau, p):
+        return p["peak"] * np.sin(np.pi / p["width"] * tau)
+
+    def _pieces(self, p):
+        return [0.0, p["width"]], [(0.0, 0.0, p["peak"], 0.0, np.pi / p["width"])]
+
+    @property
+    def impulse(self) -> Array:
+        """Velocity change ``2 a0 t0 / pi`` [m/s]."""
+        return self._shaped(2.0 * np.multiply(self.peak, self.width) / np.pi)
+
+
+@dataclass(frozen=True, eq=False)
+class Haversine(Pulse):
+    """Haversine (versed-sine, 1 - cos) pulse.
+
+    .. math:: a(t) = \\frac{a_0}{2} \\left(1 - \\cos(2 \\pi \\tau / t_0)\\right),
+              \\quad \\tau = t - t_s \\in [0, t_0)
+
+    Parameters
+    ----------
+    peak : float or array_like
+        Peak acceleration ``a0`` [m/s^2], reached at ``tau = t0/2``.
+    width : float or array_like
+        Duration ``t0`` [s], > 0.
+    start : float or array_like
+        Start time ``ts`` [s].
+
+    Notes
+    -----
+    Impulse ``a0 t0 / 2``. Source: Harris' Shock and Vibration Handbook, 5th ed., ch. 8.
+    """
+
+    peak: Array
+    width: Array
+    start: Array = 0.0
+    kind: ClassVar[str] = "haversine"
+
+    def __post_init__(self) -> None:
+        self._check_fields(_STANDARD_RULES)
+
+    def _value(self, tau, p):
+        return 0.5 * p["peak"] * (1.0 - np.cos(2.0 * np.pi / p["width"] * tau))
+
+    def _pieces(self, p):
+        half = 0.5 * p["peak"]
+        return [0.0, p["width"]], [(half, 0.0, 0.0, -half, 2.0 * np.pi / p["width"])]
+
+    @property
+    def impulse(self) -> Array:
+        """Velocity change ``a0 t0 / 2`` [m/s]."""
+        return self._shaped(0.5 * np.multiply(self.peak, self.width))
+
+
+@dataclass(frozen=True, eq=False)
+class Rectangular(Pulse):
+    """Rectangular (square) pulse: ``a = a0`` for ``tau = t - ts`` in ``[0, t0)``.
+
+    Parameters
+    ----------
+    peak : float or array_like
+        Acceleration ``a0`` [m/s^2].
+    width : float or array_like
+        Duration ``t0`` [s], > 0.
+    start : float or array_like
+        Start time ``ts`` [s].
+
+    Notes
+    -----
+    Impulse ``a0 t0``. Source: Harris' Shock and Vibration Handbook, 5th ed., ch. 8.
+    """
+
+    peak: Array
+    width: Array
+    start: Array = 0.0
+    kind: ClassVar[str] = "rectangular"
+
+    def __post_init__(self) -> None:
+        self._check_fields(_STANDARD_RULES)
+
+    def _value(self, tau, p):
+        return p["peak"] + 0.0 * tau
+
+    def _pieces(self, p):
+        return [0.0, p["width"]], [(p["peak"], 0.0, 0.0, 0.0, 0.0)]
+
+    @property
+    def impulse(self) -> Array:
+        """Velocity change ``a0 t0`` [m/s]."""
+        return self._shaped(np.multiply(self.peak, self.width))
+
+
+@dataclass(frozen=True, eq=False)
+class Triangle(Pulse):
+    """Symmetric triangular pulse: linear rise to ``a0`` at ``t0/2``, linear fall to 0 at ``t0``.
+
+    .. math:: a(t) = a_0 \\left(1 - |2 \\tau / t_0 - 1|\\right), \\quad \\tau \\in [0, t_0)
+
+    Parameters
+    ----------
+    peak : float or array_like
+        Peak acceleration ``a0`` [m/s^2].
+    width : float or array_like
+        Duration ``t0`` [s], > 0.
+    start : float or array_like
+        Start time ``ts`` [s].
+
+    Notes
+    -----
+    Impulse ``a0 t0 / 2``. Source: Harris' Shock and Vibration Handbook, 5th ed., ch. 8.
+    """
+
+    peak: Array
+    width: Array
+    start: Array = 0.0
+    kind: ClassVar[str] = "triangle"
+
+    def __post_init__(self) -> None:
+        self._check_fields(_STANDARD_RULES)
+
+    def _value(self, tau, p):
+        return p["peak"] * (1.0 - np.abs(2.0 * tau / p["width"] - 1.0))
+
+    def _pieces(self, p):
+        a, w = p["peak"], p["width"]
+        slope = 2.0 * a / w
+        return [0.0, 0.5 * w, w], [(0.0, slope, 0.0, 0.0, 0.0), (a, -slope, 0.0, 0.0, 0.0)]
+
+    @property
+    def impulse(self) -> Array:
+        """Velocity change ``a0 t0 / 2`` [m/s]."""
+        return self._shaped(0.5 * np.multiply(self.peak, self.width))
+
+
+@dataclass(frozen=True, eq=False)
+class InitialPeakSawtooth(Pulse):
+    """Initial-peak sawtooth: jumps to ``a0`` at ``ts``, falls linearly to 0 at ``ts + t0``.
+
+    .. math:: a(t) = a_0 (1 - \\tau / t_0), \\quad \\tau \\in [0, t_0)
+
+    Parameters
+    ----------
+    peak : float or array_like
+        Peak acceleration ``a0`` [m/s^2].
+    width : float or array_like
+        Duration ``t0`` [s], > 0.
+    start : float or array_like
+        Start time ``ts`` [s].
+
+    Notes
+    -----
+    Impulse ``a0 t0 / 2``. Source: Harris' Shock and Vibration Handbook, 5th ed., ch. 8.
+    """
+
+    peak: Array
+    width: Array
+    start: Array = 0.0
+    kind: ClassVar[str] = "initial-peak-sawtooth"
+
+    def __post_init__(self) -> None:
+        self._check_fields(_STANDARD_RULES)
+
+    def _value(self, tau, p):
+        return p["peak"] * (1.0 - tau / p["width"])
+
+    def _pieces(self, p):
+        return [0.0, p["width"]], [(p["peak"], -p["peak"] / p["width"], 0.0, 0.0, 0.0)]
+
+    @property
+    def impulse(self) -> Array:
+        """Velocity change ``a0 t0 / 2`` [m/s]."""
+        return self._shaped(0.5 * np.multiply(self.peak, self.width))
+
+
+@dataclass(frozen=True, eq=False)
+class TerminalPeakSawtooth(Pulse):
+    """Terminal-peak sawtooth: rises linearly from 0 to ``a0`` at ``ts + t0``, then drops to 0.
+
+    .. math:: a(t) = a_0 \\tau / t_0, \\quad \\tau \\in [0, t_0)
+
+    Parameters
+    ----------
+    peak : float or array_like
+        Peak acceleration ``a0`` [m/s^2].
+    width : float or array_like
+        Duration ``t0`` [s], > 0.
+    start : float or array_like
+        Start time ``ts`` [s].
+
+    Notes
+    -----
+    Impulse ``a0 t0 / 2``. Source: MIL-STD-810H Method 516.8; IEC 60068-2-27.
+    """
+
+    peak: Array
+    width: Array
+    start: Array = 0.0
+    kind: ClassVar[str] = "terminal-peak-sawtooth"
+
+    def __post_init__(self) -> None:
+        self._check_fields(_STANDARD_RULES)
+
+    def _value(self, tau, p):
+        return p["peak"] * (tau / p["width"])
+
+    def _pieces(self, p):
+        return [0.0, p["width"]], [(0.0, p["peak"] / p["width"], 0.0, 0.0, 0.0)]
+
+    @property
+    def impulse(self) -> Array:
+        """Velocity change ``a0 t0 / 2`` [m/s]."""
+        return self._shaped(0.5 * np.multiply(self.peak, self.width))
+
+
+@dataclass(frozen=True, eq=False)
+class Trapezoid(Pulse):
+    """Trapezoidal pulse: linear rise, dwell at ``a0``, linear fall.
+
+    .. math::
+
+        a(t) = a_0 \\begin{cases} \\tau / t_r & 0 \\le \\tau < t_r \\\\
+        1 & t_r \\le \\tau < t_0 - t_f \\\\ (t_0 - \\tau) / t_f & t_0 - t_f \\le \\tau < t_0
+        \\end{cases}
+
+    Parameters
+    ----------
+    peak : float or array_like
+        Dwell acceleration ``a0`` [m/s^2].
+    width : float or array_like
+        Total duration ``t0`` [s], > 0.
+    rise : float or array_like
+        Rise time ``tr`` [s], >= 0 (0: a step up).
+    fall : float or array_like
+        Fall time ``tf`` [s], >= 0 (0: a step down). The dwell ``t0 - tr - tf`` must be >= 0.
+    start : float or array_like
+        Start time ``ts`` [s].
+
+    Notes
+    -----
+    Impulse ``a0 (t0 - (tr + tf)/2)``. Source: MIL-STD-810H Method 516.8; IEC 60068-2-27.
+
+    Examples
+    --------
+    >>> Trapezoid.from_times(peak=10.0, rise=1e-3, dwell=2e-3, fall=1e-3).impulse
+    0.03
+    """
+
+    peak: Array
+    width: Array
+    rise: Array
+    fall: Array
+    start: Array = 0.0
+    kind: ClassVar[str] = "trapezoid"
+    _units: ClassVar[dict[str, str]] = {
+        "peak": "m/s^2",
+        "width": "s",
+        "rise": "s",
+        "fall": "s",
+        "start": "s",
+    }
+
+    def __post_init__(self) -> None:
+        self._check_fields(
+            {**_STANDARD_RULES, "rise": {"nonnegative": True}, "fall": {"nonnegative": True}}
+        )
+        w, r, f = np.broadcast_arrays(*(np.asarray(v) for v in (self.width, self.rise, self.fall)))
+        dwell = w - r - f
+        # allow rounding (from_times computes width = rise + dwell + fall)
+        bad = dwell < -1e-12 * w
+        if bad.any():
+            k = np.flatnonzero(bad.ravel())[0]
+            raise InputError(
+                f"Trapezoid.rise + Trapezoid.fall must be <= Trapezoid.width (dwell = width - "
+                f"rise - fall >= 0) [s]; got rise={float(r.ravel()[k])!r}, "
+                f"fall={float(f.ravel()[k])!r}, width={float(w.ravel()[k])!r}"
+            )
+
+    @classmethod
+    def from_times(
+        cls, peak: Array, rise: Array, dwell: Array, fall: Array, start: Array = 0.0
+    ) -> Trapezoid:
+        """Trapezoid from its rise, dwell and fall times [s] (``width = rise + dwell + fall``).
+
+        Parameters
+        ----------
+        peak : float or array_like
+            Dwell acceleration [m/s^2].
+        rise, dwell, fall : float or array_like
+            Rise, dwell and fall times [s], each >= 0.
+        start : float or array_like
+            Start time [s].
+        """
+        r = check_array("Trapezoid.rise", rise, unit="s", nonnegative=True)
+        d = check_array("Trapezoid.dwell", dwell, unit="s", nonnegative=True)
+        f = check_array("Trapezoid.fall", fall, unit="s", nonnegative=True)
+        width = _out(np.asarray(r) + np.asarray(d) + np.asarray(f))
+        return cls(peak=peak, width=width, rise=r, fall=f, start=start)
+
+    @property
+    def dwell(self) -> Array:
+        """Dwell time ``width - rise - fall`` [s] (clipped at 0 against rounding)."""
+        return self._shaped(np.maximum(np.subtract(self.width, self.rise) - self.fall, 0.0))
+
+    def _value(self, tau, p):
+        a, w, r, f = p["peak"], p["width"], p["rise"], p["fall"]
+        up = a * tau / np.where(r > 0, r, 1.0)
+        down = a * (w - tau) / np.where(f > 0, f, 1.0)
+        return np.where(tau < r, up, np.where(tau < w - f, a, down))
+
+    def _pieces(self, p):
+        a, w, r, f = p["peak"], p["width"], p["rise"], p["fall"]
+        e1 = np.minimum(r, w)  # clamps guard rounding when dwell is ~0
+        e2 = np.clip(w - f, e1, w)
+        up = np.where(r > 0, a / np.where(r > 0, r, 1.0), 0.0)
+        down = np.where(f > 0, -a / np.where(f > 0, f, 1.0), 0.0)
+        return [0.0, e1, e2, w], [
+            (0.0, up, 0.0, 0.0, 0.0),
+            (a, 0.0, 0.0, 0.0, 0.0),
+            (a, down, 0.0, 0.0, 0.0),
+        ]
+
+    @property
+    def impulse(self) -> Array:
+        """Velocity change ``a0 (t0 - (tr + tf)/2)`` [m/s]."""
+        w, r, f = (np.asarray(v) for v in (self.width, self.rise, self.fall))
+        return self._shaped(np.asarray(self.peak) * (w - 0.5 * (r + f)))
+
+
+@functools.lru_cache(maxsize=1)
+def _unit_registry():
+    import pint
+
+    ureg = pint.UnitRegistry()
+    ureg.define("g0 = 9.80665 m/s^2")  # standard gravity, 3rd CGPM 1901
+    return ureg
+
+
+def _unit_factor(text: str, dimension: str, what: str, path: str) -> float:
+    """SI factor of a unit string (pint); ``g`` means standard gravity for accelerations."""
+    ureg = _unit_registry()
+    expr = str(text).strip()
+    if dimension == "[length] / [time] ** 2":
+        # "g" (alone or in an expression like "1000 g") is standard gravity, not the gram
+        expr = re.sub(r"(?<![A-Za-z_])g(?![A-Za-z_0-9])", "g0", expr)
+    base = "m/s^2" if "length" in dimension else "s"
+    try:
+        return float(ureg.Quantity(expr).to(base).magnitude)
+    except Exception as exc:  # pint raises several types (undefined, dimensionality, syntax)
+        raise InputError(
+            f"Tabulated.from_csv: {path}: {what} {text!r} is not a unit of {dimension} "
+            f"({type(exc).__name__}: {exc})"
+        ) from None
+
+
+def _is_number(cell: str) -> bool:
+    try:
+        float(cell)
+    except ValueError:
+        return False
+    return True
+
+
+@dataclass(frozen=True, eq=False)
+class Tabulated(Pulse):
+    """Measured (tabulated) pulse: linear between samples, zero outside them.
+
+    .. math:: a(t) = \\lambda \\left[a_i + \\frac{a_{i+1} - a_i}{t_{i+1} - t_i}
+              (t - t_s - t_i)\\right], \\quad t_i \\le t - t_s < t_{i+1}
+
+    Parameters
+    ----------
+    time : array_like, shape (m,)
+        Sample times ``t_i`` [s], strictly increasing, ``m >= 2``.
+    acceleration : array_like, shape (m,)
+        Sample accelerations ``a_i`` [m/s^2].
+    start : float or array_like
+        Shift ``ts`` [s] added to ``time`` (the pulse occupies ``[ts + t_0, ts + t_{m-1})``).
+    peak : float or array_like, optional
+        Rescale the samples so that their signed peak (the sample of largest ``|a_i|``) becomes
+        ``peak`` [m/s^2]; ``lambda = peak / sample_peak``. An array gives a batch of scaled
+        copies (sweeps and critical-peak searches). Default: the samples' own peak
+        (``lambda = 1``).
+
+    Notes
+    -----
+    ``width`` is the time span ``t_{m-1} - t_0`` (read-only: it cannot be replaced); ``end`` is
+    ``ts + t_{m-1}``. The last sample closes the support: ``a = 0`` from ``end`` on, as for every
+    other shape. Impulse: the trapezoidal rule on the samples, which is exact for the linear
+    interpolant.
+    """
+
+    time: np.ndarray
+    acceleration: np.ndarray
+    start: Array = 0.0
+    peak: Array | None = None
+    _peak_given: bool = field(default=False, init=False, repr=False, compare=False)
+    kind: ClassVar[str] = "tabulated"
+    _units: ClassVar[dict[str, str]] = {"peak": "m/s^2", "start": "s"}
+
+    def __post_init__(self) -> None:
+        t = np.atleast_1d(check_array("Tabulated.time", self.time, unit="s"))
+        a = np.atleast_1d(check_array("Tabulated.acceleration", self.acceleration, unit="m/s^2"))
+        for name, arr in (("time", t), ("acceleration", a)):
+            if arr.ndim != 1:
+                raise InputError(f"Tabulated.{name} must be 1-D; got shape {arr.shape}")
+        if t.size != a.size:
+            raise InputError(
+                f"Tabulated.time and Tabulated.acceleration must have the same length; "
+                f"got {t.size} and {a.size}"
+            )
+        if t.size < 2:
+            raise InputError(f"Tabulated.time must have at least 2 samples; got {t.size}")
+        bad = np.flatnonzero(np.diff(t) <= 0)
+        if bad.size:
+            k = int(bad[0]) + 1
+            raise InputError(
+                f"Tabulated.time must be strictly increasing; sample {k} (t={float(t[k])!r}) <= "
+                f"sample {k - 1} (t={float(t[k - 1])!r})"
+            )
+        t = t.copy()
+        a = a.copy()
+        t.flags.writeable = False
+        a.flags.writeable = False
+        object.__setattr__(self, "time", t)
+        object.__setattr__(self, "acceleration", a)
+        object.__setattr__(self, "start", check_array("Tabulated.start", self.start, unit="s"))
+        given = self.peak is not None
+        object.__setattr__(self, "_peak_given", given)
+        if given:
+            peak = check_array("Tabulated.peak", self.peak, unit="m/s^2")
+            if self.sample_peak == 0.0 and np.any(np.asarray(peak) != 0):
+                raise InputError(
+                    f"Tabulated.peak cannot rescale samples that are all zero; got peak={peak!r}"
+                )
+            object.__setattr__(self, "peak", peak)
+        else:
+            object.__setattr__(self, "peak", self.sample_peak)
+        self._check_broadcast()
+
+    # ------------------------------------------------------------------ properties
+    @property
+    def sample_peak(self) -> float:
+        """Signed value of the sample of largest ``|a_i|`` [m/s^2] (before rescaling)."""
+        return float(self.acceleration[np.argmax(np.abs(self.acceleration))])
+
+    @property
+    def scale(self) -> Array:
+        """Rescaling factor ``lambda = peak / sample_peak`` [-] (1 when peak is not given)."""
+        sp = self.sample_peak
+        return _out(np.asarray(self.peak, dtype=float) / sp) if sp != 0.0 else 1.0
+
+    @property
+    def width(self) -> float:  # type: ignore[override]
+        """Time span of the samples ``t_{m-1} - t_0`` [s] (read-only)."""
+        return float(self.time[-1] - self.time[0])
+
+    @property
+    def end(self) -> Array:
+        """Time the pulse ends [s]: ``start + time[-1]``."""
+        return _out(np.broadcast_to(np.add(self.start, self.time[-1]), self.shape))
+
+    def replace(self, **changes: Any) -> Tabulated:
+        """A copy with some fields changed; ``peak`` rescales the same samples.
+
+        Raises
+        ------
+        InputError
+            For ``width`` (the span of the samples: scale ``time`` instead) and unknown names.
+        """
+        if "width" in changes:
+            raise InputError(
+                "Tabulated.width is the time span of the samples and cannot be replaced; "
+                "pass a scaled Tabulated.time instead"
+            )
+        if not self._peak_given and "peak" not in changes:
+            changes["peak"] = None  # the new samples keep their own peak
+        return super().replace(**changes)  # type: ignore[return-value]
+
+    # ------------------------------------------------------------------ evaluation
+    def _support(self, p):
+        return p["start"] + self.time[0], p["start"] + self.time[-1]
+
+    def _value(self, tau, p):
+        scale = p["peak"] / self.sample_peak if self.sample_peak != 0.0 else 1.0
+        return scale * np.interp(tau, self.time, self.acceleration)
+
+    def forcing(self, shape: tuple[int, ...] | None = None) -> Forcing:  # noqa: D102
+        shape = self._target_shape(shape)
+        n = math.prod(shape)
+        p = {k: v.reshape(n, 1) for k, v in self._broadcast(shape).items()}
+        scale = p["peak"] / self.sample_peak if self.sample_peak != 0.0 else np.ones((n, 1))
+        t, a = self.time, self.acceleration
+        edges = p["start"] + t[None, :]
+        c0 = scale * a[None, :-1]
+        c1 = scale * (np.diff(a) / np.diff(t))[None, :]
+        zeros = np.zeros_like(c0)
+        return Forcing(edges, c0, c1, zeros, zeros.copy(), zeros.copy())
+
+    forcing.__doc__ = Pulse.forcing.__doc__
+
+    @property
+    def impulse(self) -> Array:
+        """Velocity change [m/s]: ``lambda sum (a_i + a_{i+1})/2 (t_{i+1} - t_i)``."""
+        t, a = self.time, self.acceleration
+        area = float(np.sum(0.5 * (a[1:] + a[:-1]) * np.diff(t)))
+        return self._shaped(np.asarray(self.scale) * area)
+
+    # ------------------------------------------------------------------ CSV
+    @classmethod
+    def from_csv(
+        cls,
+        path: str | Path,
+        time_column: int | str = 0,
+        acceleration_column: int | str = 1,
+        time_unit: str = "s",
+        acceleration_unit: str = "m/s^2",
+        delimiter: str | None = None,
+        skip_header: bool | int | str = "auto",
+        start: Array = 0.0,
+        peak: Array | None = None,
+    ) -> Tabulated:
+        """Read a measured pulse from a CSV file.
+
+        Parameters
+        ----------
+        path : str or Path
+            The file. Blank lines and lines starting with ``#`` are ignored.
+        time_column, acceleration_column : int or str
+            Column index (0-based) or header name (case-insensitive) of the time and the
+            acceleration.
+        time_unit : str
+            Unit of the time column (pint syntax, e.g. ``"s"``, ``"ms"``, ``"us"``).
+        acceleration_unit : str
+            Unit of the acceleration column (pint syntax, e.g. ``"m/s^2"``, ``"g"``); here
+            ``g`` means standard gravity ``G = 9.80665 m/s^2``, not the gram.
+        delimiter : str, optional
+            Column separator; default: the first of ``,``, ``;``, tab found in the first line,
+            else whitespace.
+        skip_header : bool, int or "auto"
+            Number of header lines (True = 1); ``"auto"``: one header line if the first line has
+            a non-numeric cell.
+        start, peak : float or array_like, optional
+            Passed to :class:`Tabulated`.
+
+        Returns
+        -------
+        Tabulated
+            Samples in SI units ([s], [m/s^2]).
+
+        Raises
+        ------
+        InputError
+            Naming the file, the line and the reason: missing or empty file, too few columns,
+            a non-numeric cell, an unknown column name or unit, or invalid samples.
+        """
+        path = Path(path)
+        name = str(path)
+        try:
+            text = path.read_text(encoding="utf-8-sig")
+        except FileNotFoundError:
+            raise InputError(f"Tabulated.from_csv: {name}: file not found") from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise InputError(f"Tabulated.from_csv: {name}: cannot read the file ({exc})") from None
+        lines = [
+            (k, line.strip())
+            for k, line in enumerate(text.splitlines(), start=1)
+            if line.strip() and not line.lstrip().startswith("#")
+        ]
+        if not lines:
+            raise InputError(f"Tabulated.from_csv: {name}: the file is empty (no data lines)")
+        if delimiter is None:
+            first = lines[0][1]
+            delimiter = next((d for d in (",", ";", "\t") if d in first), None)
+
+        def split(line: str) -> list[str]:
+            cells = line.split(delimiter) if delimiter is not None else line.split()
+            return [c.strip().strip('"').strip("'").strip() for c in cells]
+
+        if skip_header == "auto":
+            n_header = 0 if all(_is_number(c) for c in split(lines[0][1])) else 1
+        elif isinstance(skip_header, bool):
+            n_header = int(skip_header)
+        elif isinstance(skip_header, int) and skip_header >= 0:
+            n_header = skip_header
+        else:
+            raise InputError(
+                f"Tabulated.from_csv: skip_header must be 'auto', a bool or an int >= 0; "
+                f"got {skip_header!r}"
+            )
+        header = split(lines[n_header - 1][1]) if n_header else None
+        rows = lines[n_header:]
+        if not rows:
+            raise InputError(f"Tabulated.from_csv: {name}: no data lines after the header")
+
+        def column(key: int | str, what: str) -> int:
+            if isinstance(key, bool) or not isinstance(key, int | str):
+                raise InputError(f"Tabulated.from_csv: {what} must be an int or a str; got {key!r}")
+            if isinstance(key, int):
+                if key < 0:
+                    raise InputError(f"Tabulated.from_csv: {what} must be >= 0; got {key}")
+                return key
+            if header is None:
+                raise InputError(
+                    f"Tabulated.from_csv: {name}: {what}={key!r} needs a header line, "
+                    "but the file has none"
+                )
+            lowered = [h.lower() for h in header]
+            if key.strip().lower() not in lowered:
+                raise InputError(
+                    f"Tabulated.from_csv: {name}: line {lines[n_header - 1][0]}: no column named "
+                    f"{key!r}; the header has {header}"
+                )
+            return lowered.index(key.strip().lower())
+
+        it = column(time_column, "time_column")
+        ia = column(acceleration_column, "acceleration_column")
+        need = max(it, ia) + 1
+        t_vals, a_vals = [], []
+        for k, line in rows:
+            cells = split(line)
+            if len(cells) < need:
+                raise InputError(
+                    f"Tabulated.from_csv: {name}: line {k}: expected at least {need} columns "
+                    f"(delimiter {delimiter or 'whitespace'!r}), found {len(cells)}: {line!r}"
+                )
+            vals = []
+            for j in (it, ia):
+                try:
+                    vals.append(float(cells[j]))
+                except ValueError:
+                    raise InputError(
+                        f"Tabulated.from_csv: {name}: line {k}, column {j}: {cells[j]!r} is "
+                        "not a number"
+                    ) from None
+            t_vals.append(vals[0])
+            a_vals.append(vals[1])
+        ft = _unit_factor(time_unit, "[time]", "time_unit", name)
+        fa = _unit_factor(acceleration_unit, "[length] / [time] ** 2", "acceleration_unit", name)
+        try:
+            return cls(
+                time=np.asarray(t_vals) * ft,
+                acceleration=np.asarray(a_vals) * fa,
+                start=start,
+                peak=peak,
+            )
+        except InputError as exc:
+            raise InputError(f"Tabulated.from_csv: {name}: {exc}") from None
+
+
+#: Pulse classes by CLI name.
+SHAPES: dict[str, type[Pulse]] = {
+    cls.kind: cls
+    for cls in (
+        HalfSine,
+        Haversine,
+        Rectangular,
+        Trapezoid,
+        Triangle,
+        InitialPeakSawtooth,
+        TerminalPeakSawtooth,
+        Tabulated,
+    )
+}
+
+
+def get_shape(name: str) -> type[Pulse]:
+    """Pulse class by its CLI name (``half-sine``, ``haversine``, ...; case and ``_``/space
+    ignored).
+
+    Raises
+    ------
+    InputError
+        For an unknown name; the message lists the known ones.
+
+    Examples
+    --------
+    >>> get_shape("Half_Sine").__name__
+    'HalfSine'
+    """
+    key = re.sub(r"[\s_]+", "-", str(name).strip().lower())
+    if key not in SHAPES:
+        raise InputError(f"pulse shape {name!r} is unknown; choose one of {sorted(SHAPES)}")
+    return SHAPES[key]

@@ -1,0 +1,299 @@
+"""Time-domain simulation of the full switch model, as one batch.
+
+:func:`simulate` broadcasts every numeric field of a :class:`~gswitch.switch.Switch`, its contact
+law and the pulse against each other, runs all cases through the batch engine
+(:mod:`gswitch.engine.core`) and returns a :class:`Response` of arrays of that shape.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .engine import core
+from .errors import InputError, check_array
+from .switch import Switch
+
+__all__ = ["simulate", "Response", "prepare"]
+
+STATUS_TEXT = core.STATUS
+
+
+@dataclass
+class Response:
+    """Result of :func:`simulate` (arrays of the batch shape; plain floats for one case).
+
+    Attributes
+    ----------
+    closed : bool or ndarray
+        Whether the contact reached the electrode (``u >= d``) within the observation.
+    closure_time : float or ndarray
+        First time ``u`` reaches ``d`` [s]; NaN when open.
+    max_displacement : float or ndarray
+        Maximum displacement ``dm`` of the moving contact over the observation [m].
+    time_of_max : float or ndarray
+        Time ``tr`` of that maximum [s].
+    contact_duration : float or ndarray
+        Total time in contact (``u >= d``) [s].
+    first_contact_duration : float or ndarray
+        Duration of the first contact [s].
+    bounces : int or ndarray
+        Number of re-closures after the first contact.
+    peak_contact_force : float or ndarray
+        Largest electrode force [N] (0 without a contact law).
+    contacts : ndarray
+        For one case an ``(k, 2)`` array of ``[t_on, t_off]`` [s]; for a batch an object array
+        of such arrays.
+    status : int or ndarray
+        0 = ok; see ``status_text``.
+    horizon : float or ndarray
+        End of the observation [s] (the given duration, or where the response could no longer
+        rise).
+    gap : float or ndarray
+        The gap ``d`` [m] of each case.
+    t : ndarray or None
+        Sample times [s] of the histories (shape ``(..., n_samples)``), when recorded.
+    displacement, velocity, contact_force : ndarray or None
+        Histories [m], [m/s], [N] when recorded.
+    """
+
+    closed: np.ndarray
+    closure_time: np.ndarray
+    max_displacement: np.ndarray
+    time_of_max: np.ndarray
+    contact_duration: np.ndarray
+    first_contact_duration: np.ndarray
+    bounces: np.ndarray
+    peak_contact_force: np.ndarray
+    contacts: np.ndarray
+    status: np.ndarray
+    horizon: np.ndarray
+    gap: np.ndarray
+    t: np.ndarray | None = None
+    displacement: np.ndarray | None = None
+    velocity: np.ndarray | None = None
+    contact_force: np.ndarray | None = None
+    shape: tuple[int, ...] = field(default=())
+
+    SCALARS = ("closed", "closure_time", "max_displacement", "time_of_max", "contact_duration",
+               "first_contact_duration", "bounces", "peak_contact_force", "status", "horizon")
+
+    @property
+    def status_text(self):
+        """Status codes as words (``ok``, ``max_events``, ``step_underflow``, ``max_steps``)."""
+        st = np.asarray(self.status)
+        return np.vectorize(STATUS_TEXT.get)(st) if st.ndim else STATUS_TEXT[int(st)]
+
+    def to_pandas(self):
+        """Summary table: one row per case (``pandas.DataFrame``), SI units."""
+        import pandas as pd
+
+        data = {k: np.ravel(getattr(self, k)) for k in self.SCALARS}
+        return pd.DataFrame(data)
+
+    def to_dict(self) -> dict:
+        """Scalar fields as plain Python values (single case) or lists."""
+        out = {}
+        for k in self.SCALARS:
+            a = np.asarray(getattr(self, k))
+            out[k] = a.item() if a.ndim == 0 else a.tolist()
+        return out
+
+    def plot(self, ax=None, **kwargs):
+        """Displacement history with the gap line (delegates to :func:`gswitch.plots.plot_history`)."""
+        from . import plots
+
+        return plots.plot_history(self, ax=ax, **kwargs)
+
+
+def _flat(x, shape):
+    return np.broadcast_to(np.asarray(x, dtype=float), shape).ravel().copy()
+
+
+def prepare(switch: Switch, pulse, duration=None, *, early_stop=None):
+    """Build the engine input of a broadcast batch.
+
+    Parameters
+    ----------
+    switch : Switch
+        The switch (fields may be arrays).
+    pulse : gswitch.pulses.Pulse
+        The pulse (fields may be arrays).
+    duration : float or array_like, optional
+        Observation window [s]; None: the whole response.
+
+    Returns
+    -------
+    (EngineInput, tuple)
+        The engine input and the batch shape.
+    """
+    if not isinstance(switch, Switch):
+        raise InputError(f"switch must be a gswitch.Switch; got {type(switch).__name__}")
+    if not hasattr(pulse, "forcing"):
+        raise InputError(f"pulse must be a gswitch pulse (HalfSine, ...); got {pulse!r}")
+    for k, v in switch.numeric().items():
+        if hasattr(v, "sample"):
+            raise InputError(
+                f"Switch.{k} is a distribution; use gswitch.fire_probability for tolerances"
+            )
+    shapes = [switch.shape, pulse.shape]
+    if duration is not None:
+        duration = check_array("duration", duration, unit="s", positive=True)
+        shapes.append(np.shape(duration))
+    try:
+        shape = np.broadcast_shapes(*shapes)
+    except ValueError:
+        raise InputError(
+            f"switch fields (shape {switch.shape}) and pulse fields (shape {pulse.shape}) "
+            "do not broadcast"
+        ) from None
+    n = int(np.prod(shape))
+    m = _flat(switch.mass, shape)
+    k = _flat(switch.stiffness, shape)
+    c = _flat(switch.damping_coefficient, shape)
+    contact = {}
+    kind = None
+    if switch.contact is not None:
+        kind = type(switch.contact)
+        contact = {f: _flat(v, shape) for f, v in switch.contact.arrays().items()}
+    if early_stop is None:
+        early_stop = duration is None
+    horizon = np.full(n, np.inf) if duration is None else _flat(duration, shape)
+    inp = core.EngineInput(
+        mass=m,
+        stiffness=k,
+        damping=c,
+        gap=_flat(switch.gap, shape),
+        preload=_flat(switch.preload, shape),
+        gain=_flat(switch.gain, shape),
+        back_stop=np.full(n, switch.has_back_stop),
+        forcing=pulse.forcing(shape),
+        horizon=horizon,
+        early_stop=early_stop,
+        contact_kind=kind,
+        contact=contact,
+    )
+    return inp, shape
+
+
+def simulate(
+    switch: Switch,
+    pulse,
+    duration=None,
+    *,
+    record: bool | None = None,
+    n_samples: int = 2001,
+    method: str = "fast",
+    rtol: float = 1e-10,
+    throw: bool = False,
+) -> Response:
+    """Simulate the full nonlinear switch model for every case of a broadcast batch.
+
+    .. math::
+
+        m \\ddot u = \\gamma m a(t) - F_0 - c \\dot u - k u + N_{stop} - P(u - d, \\dot u)
+
+    Parameters
+    ----------
+    switch : Switch
+        Switch parameters; array fields make a batch.
+    pulse : gswitch.pulses.Pulse
+        Housing acceleration; array fields make a batch.
+    duration : float or array_like, optional
+        Observation window [s] from ``t = 0`` (the paper uses 2 ms). None (default): the whole
+        response -- each case runs until its first free-flight crest after the pulse has ended
+        (a linear, dissipative response can no longer rise after it), until it rests on the
+        back stop after the pulse, or at most two undamped natural periods ``2 pi sqrt(m/k)``
+        after the pulse end.
+    record : bool, optional
+        Record time histories (default: only for a single case).
+    n_samples : int
+        Number of history samples, uniform over ``[0, horizon]``.
+    method : {"fast", "reference"}
+        ``fast``: the batch engine (closed form between events, adaptive Dormand-Prince in
+        nonlinear contact). ``reference``: scipy ``solve_ivp`` (DOP853, rtol 1e-12) with events,
+        one case at a time, for validation.
+    rtol : float
+        Relative tolerance of the nonlinear contact integrator.
+    throw : bool
+        Raise when any case ends with a non-ok status (default: report it in ``status``).
+
+    Returns
+    -------
+    Response
+
+    Examples
+    --------
+    >>> import gswitch
+    >>> sw = gswitch.Switch(mass=0.067e-3, stiffness=48.0, gap=0.53e-3)
+    >>> r = gswitch.simulate(sw, gswitch.HalfSine(300 * gswitch.G, 500e-6), duration=2e-3)
+    >>> bool(r.closed)
+    True
+    """
+    if method not in ("fast", "reference"):
+        raise InputError(f"method must be 'fast' or 'reference'; got {method!r}")
+    if not (isinstance(n_samples, int | np.integer) and n_samples >= 2):
+        raise InputError(f"n_samples must be an integer >= 2; got {n_samples!r}")
+    inp, shape = prepare(switch, pulse, duration)
+    inp.rtol = float(rtol)
+    n = inp.mass.shape[0]
+    if record is None:
+        record = n == 1
+    if method == "reference":
+        from .engine import reference
+
+        run = reference.run
+    else:
+        run = core.run
+    res = run(inp)
+    if record:
+        hz = res["horizon"]
+        t_eval = np.linspace(0.0, 1.0, n_samples)[None, :] * hz[:, None]
+        inp2, _ = prepare(switch, pulse, hz.reshape(shape), early_stop=False)
+        inp2.rtol = inp.rtol
+        inp2.t_eval = t_eval
+        res2 = run(inp2)
+        res.update({k: res2[k] for k in ("displacement", "velocity", "contact_force")})
+        res["t"] = t_eval
+    if throw and (res["status"] != 0).any():
+        bad = int(np.argmax(res["status"] != 0))
+        raise RuntimeError(f"case {bad} ended with status {STATUS_TEXT[int(res['status'][bad])]}")
+    return _response(res, shape, inp)
+
+
+def _response(res: dict, shape: tuple, inp) -> Response:
+    def sh(a):
+        a = np.asarray(a).reshape(shape)
+        return a.item() if a.ndim == 0 else a
+
+    n = inp.mass.shape[0]
+    cont = np.empty(n, dtype=object)
+    for i in range(n):
+        k = int(res["n_contacts"][i])
+        cont[i] = np.column_stack([res["contact_on"][i, :k], res["contact_off"][i, :k]])
+    contacts = cont[0] if shape == () else cont.reshape(shape)
+    hist = {}
+    if "t" in res:
+        m = res["t"].shape[1]
+        for k in ("t", "displacement", "velocity", "contact_force"):
+            a = res[k].reshape(shape + (m,))
+            hist[k] = a
+        if shape == ():
+            hist["t"] = hist["t"]
+    return Response(
+        closed=sh(res["closed"]).astype(bool) if shape else bool(res["closed"][0]),
+        closure_time=sh(res["closure_time"]),
+        max_displacement=sh(res["max_displacement"]),
+        time_of_max=sh(res["time_of_max"]),
+        contact_duration=sh(res["contact_duration"]),
+        first_contact_duration=sh(res["first_contact_duration"]),
+        bounces=sh(res["bounces"].astype(int)),
+        peak_contact_force=sh(res["peak_contact_force"]),
+        contacts=contacts,
+        status=sh(res["status"].astype(int)),
+        horizon=sh(res["horizon"]),
+        gap=sh(inp.gap),
+        shape=shape,
+        **hist,
+    )
