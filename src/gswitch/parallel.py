@@ -501,7 +501,8 @@ def _run_dask(func, todo, client, finish) -> None:
                 key=f"{name}-{token}-chunk-{chunk.index}",
             )
             futures[future] = chunk
-        for future, result in as_completed(list(futures), with_results=True):
+        # loop=: as_completed would otherwise use the default client, which may be another one
+        for future, result in as_completed(list(futures), loop=client.loop, with_results=True):
             finish(futures.pop(future), result)
     except BaseException:
         if futures:

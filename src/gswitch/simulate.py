@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import engine
 from .engine import core
 from .errors import InputError, check_array
 from .switch import Switch
@@ -210,10 +211,11 @@ def simulate(
         Record time histories (default: only for a single case).
     n_samples : int
         Number of history samples, uniform over ``[0, horizon]``.
-    method : {"fast", "reference"}
-        ``fast``: the batch engine (closed form between events, adaptive Dormand-Prince in
-        nonlinear contact). ``reference``: scipy ``solve_ivp`` (DOP853, rtol 1e-12) with events,
-        one case at a time, for validation.
+    method : {"fast", "numpy", "jit", "reference"}
+        ``fast``: closed form between events -- the compiled per-case kernel for no contact law
+        or Kelvin-Voigt, the vectorised numpy engine (adaptive Dormand-Prince in contact) for
+        nonlinear laws. ``numpy``: always the vectorised engine. ``reference``: scipy
+        ``solve_ivp`` (DOP853, rtol 1e-12) with events, one case at a time, for validation.
     rtol : float
         Relative tolerance of the nonlinear contact integrator.
     throw : bool
@@ -231,8 +233,8 @@ def simulate(
     >>> bool(r.closed)
     True
     """
-    if method not in ("fast", "reference"):
-        raise InputError(f"method must be 'fast' or 'reference'; got {method!r}")
+    if method not in engine.METHODS:
+        raise InputError(f"method must be one of {list(engine.METHODS)}; got {method!r}")
     if not (isinstance(n_samples, int | np.integer) and n_samples >= 2):
         raise InputError(f"n_samples must be an integer >= 2; got {n_samples!r}")
     inp, shape = prepare(switch, pulse, duration)
@@ -240,12 +242,9 @@ def simulate(
     n = inp.mass.shape[0]
     if record is None:
         record = n == 1
-    if method == "reference":
-        from .engine import reference
+    def run(x):
+        return engine.run(x, method)
 
-        run = reference.run
-    else:
-        run = core.run
     res = run(inp)
     if record:
         hz = res["horizon"]
@@ -268,10 +267,10 @@ def _response(res: dict, shape: tuple, inp) -> Response:
         return a.item() if a.ndim == 0 else a
 
     n = inp.mass.shape[0]
+    both = np.stack([res["contact_on"], res["contact_off"]], axis=-1)
+    nc = res["n_contacts"].astype(int)
     cont = np.empty(n, dtype=object)
-    for i in range(n):
-        k = int(res["n_contacts"][i])
-        cont[i] = np.column_stack([res["contact_on"][i, :k], res["contact_off"][i, :k]])
+    cont[:] = [both[i, : nc[i]] for i in range(n)]
     contacts = cont[0] if shape == () else cont.reshape(shape)
     hist = {}
     if "t" in res:

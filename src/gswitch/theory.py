@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .engine import core
+from . import engine
 from .engine.linear import make_phase
 from .errors import InputError, check_array
 from .switch import Switch
@@ -169,7 +169,7 @@ def peak(switch: Switch, pulse, u0=0.0, v0=0.0, duration=None) -> Peak:
     inp.v0 = np.broadcast_to(np.asarray(v0, float), shape).ravel().copy()
     # the closure logic is irrelevant here: put the "gap" out of reach
     inp.gap = np.full(n, np.inf)
-    res = core.run(inp)
+    res = engine.run(inp)
     dm = res["max_displacement"].reshape(shape)
     tr = res["time_of_max"].reshape(shape)
     if shape == ():

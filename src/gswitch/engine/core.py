@@ -250,12 +250,12 @@ class _Engine:
         self.nc[idx] = k + 1
         self.on[idx] = np.nan
 
-    def _record_window(self, idx, ph, tlo, thi):
-        """Fill history samples with tlo <= t < thi (closed-form modes)."""
+    def _record_window(self, idx, ph, tlo, thi, last):
+        """Fill history samples with tlo <= t < thi (<= thi at a phase end)."""
         if self.t_eval is None or idx.size == 0:
             return
         te = self.t_eval[idx]
-        sel = (te >= tlo[:, None]) & (te < thi[:, None])
+        sel = (te >= tlo[:, None]) & ((te < thi[:, None]) | (last[:, None] & (te <= thi[:, None])))
         if not sel.any():
             return
         tau = np.where(sel, te - self.t0[idx][:, None], 0.0)
@@ -411,13 +411,9 @@ class _Engine:
             def f_negPd(x, ii):
                 p = _take(ph, ii)
                 uu, vv, aa = p.evaluate(x)
-                jk = p.jerk(x, uu, vv, aa)
+                jk, sn = p.derivatives(x, uu, vv, aa)
                 Ki, Ci = K[ii, 0], Cc[ii, 0]
-                # derivative of jerk approximated by finite difference (only for the force peak)
-                h = 1e-9 / np.maximum(np.sqrt(p.wn2), 1.0)
-                u2, v2, a2 = p.evaluate(x + h)
-                jk2 = p.jerk(x + h, u2, v2, a2)
-                return -(Ki * vv + Ci * aa), -(Ki * aa + Ci * jk), -(Ci * (jk2 - jk) / h)
+                return -(Ki * vv + Ci * aa), -(Ki * aa + Ci * jk), -(Ki * jk + Ci * sn)
 
             t_off = up_cross(-P, -Pd, None, f_negP, kvm)
             consider(t_off, 5)
@@ -431,8 +427,8 @@ class _Engine:
         ev = best <= t_w
         tnew = np.where(ev, best, t_w)
         # record history before the state jumps
-        self._record_window(idx, ph, self.t0[idx] + tau0, self.t0[idx] + tnew
-                            + np.where(tnew >= tend, 1e-300, 0.0))
+        self._record_window(idx, ph, self.t0[idx] + tau0, self.t0[idx] + tnew,
+                            last=~ev & (tnew >= tend))
         uu, vv, aa = ph.evaluate(tnew)
         uu = np.where(stuck, 0.0, uu)
         vv = np.where(stuck, 0.0, vv)

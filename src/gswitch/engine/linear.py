@@ -42,8 +42,11 @@ __all__ = ["Phase", "make_phase", "safe_newton"]
 
 
 def _sinc(x):
-    # sin(x)/x, exact 1 at 0
-    return np.sinc(x / np.pi)
+    # sin(x)/x, exact 1 at 0 (|x| < 1e-8: 1 - x^2/6 is exact to double precision)
+    small = np.abs(x) < 1e-8
+    with np.errstate(invalid="ignore", divide="ignore"):
+        r = np.sin(x) / x
+    return np.where(small, 1.0 - x * x / 6.0, r) if small.any() else r
 
 
 @dataclass
@@ -85,6 +88,8 @@ class Phase:
             e = np.exp(-sig * tau)
             eC_u = e * np.cos(beta * tau)
             eS_u = e * tau * _sinc(beta * tau)
+            if self.under.all():
+                return eC_u, eS_u
             # over-damped: r1 = sigma - gamma (computed without cancellation), r2 = sigma + gamma
             r2 = sig + gam
             r1 = np.where(r2 > 0, self.wn2[:, None] / np.where(r2 > 0, r2, 1.0), 0.0)
@@ -170,10 +175,16 @@ class Phase:
 
     def jerk(self, tau, u, v, a) -> np.ndarray:
         """Time derivative of the acceleration [m/s^3] from the equation of motion."""
-        _, fd, _ = self.forcing(tau)
-        return fd - 2.0 * self.sigma.reshape(-1, *([1] * (np.ndim(tau) - 1))) * a - (
-            self.wn2.reshape(-1, *([1] * (np.ndim(tau) - 1))) * v
-        )
+        return self.derivatives(tau, u, v, a)[0]
+
+    def derivatives(self, tau, u, v, a) -> tuple[np.ndarray, np.ndarray]:
+        """Jerk [m/s^3] and its derivative [m/s^4], from the equation of motion."""
+        _, fd, fdd = self.forcing(tau)
+        shp = (-1,) + (1,) * (np.ndim(tau) - 1)
+        sig = self.sigma.reshape(shp)
+        wn2 = self.wn2.reshape(shp)
+        j = fd - 2.0 * sig * a - wn2 * v
+        return j, fdd - 2.0 * sig * j - wn2 * a
 
 
 def make_phase(u0, v0, sigma, wn2, p0, p1, S, C, w) -> Phase:
@@ -217,7 +228,7 @@ def make_phase(u0, v0, sigma, wn2, p0, p1, S, C, w) -> Phase:
                  A0, A1, X, Y, y0, yd0, np.sqrt(wn2))
 
 
-def safe_newton(fun, lo, hi, flo, fhi, *, xtol=1e-16, rtol=4e-16, maxiter=60):
+def safe_newton(fun, lo, hi, flo, fhi, *, xtol=1e-300, rtol=1e-13, maxiter=60):
     """Vectorised safeguarded Newton (bisection fallback) for brackets with a sign change.
 
     Parameters
@@ -248,8 +259,15 @@ def safe_newton(fun, lo, hi, flo, fhi, *, xtol=1e-16, rtol=4e-16, maxiter=60):
     swap = flo > 0
     a = np.where(swap, hi, lo)
     b = np.where(swap, lo, hi)
-    x = np.where(fhi == 0, hi, np.where(flo == 0, lo, 0.5 * (lo + hi)))
+    # regula-falsi start: close to the root when the bracket is small
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = lo - flo * (hi - lo) / (fhi - flo)
+    x = np.where(np.isfinite(x) & (x > np.minimum(lo, hi)) & (x < np.maximum(lo, hi)),
+                 x, 0.5 * (lo + hi))
+    x = np.where(fhi == 0, hi, np.where(flo == 0, lo, x))
     done = (flo == 0) | (fhi == 0)
+    scale = np.maximum(np.maximum(np.abs(lo), np.abs(hi)), np.abs(hi - lo))
+    it = 0
     for _ in range(maxiter):
         f, df = fun(x)
         neg = f < 0
@@ -259,13 +277,19 @@ def safe_newton(fun, lo, hi, flo, fhi, *, xtol=1e-16, rtol=4e-16, maxiter=60):
             xn = x - f / df
         lo_ = np.minimum(a, b)
         hi_ = np.maximum(a, b)
-        bad = ~np.isfinite(xn) | (xn <= lo_) | (xn >= hi_)
+        bad = ~np.isfinite(xn) | (xn < lo_) | (xn > hi_)
         xn = np.where(bad, 0.5 * (a + b), xn)
+        xn = np.where(f == 0, x, xn)
         width = np.abs(b - a)
-        tol = xtol + rtol * np.abs(x)
+        tol = xtol + rtol * scale
         conv = (np.abs(xn - x) <= tol) | (width <= tol) | (f == 0)
         x = np.where(done, x, xn)
         done = done | conv
+        it += 1
         if done.all():
             break
+    safe_newton.iterations += it
     return x
+
+
+safe_newton.iterations = 0

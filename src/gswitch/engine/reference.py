@@ -354,7 +354,7 @@ class _Case:
                     return float(sol.sol(x)[0]) - d
 
                 if h(tlo) < 0.0:
-                    t_stop = brentq(h, tlo, tq, xtol=1e-300, rtol=4.5e-16, maxiter=200)
+                    t_stop = brentq(h, tlo, tq, xtol=1e-300, rtol=8.9e-16, maxiter=200)
                 else:
                     t_stop = tlo
                 y_stop = sol.sol(t_stop).copy()
@@ -472,4 +472,4 @@ def _first_up_crossing(f, lo: float, hi: float) -> float | None:
     a = float(x[q])
     if f(a) > 0.0:
         return a
-    return float(brentq(f, a, top, xtol=1e-300, rtol=4.5e-16, maxiter=200))
+    return float(brentq(f, a, top, xtol=1e-300, rtol=8.9e-16, maxiter=200))

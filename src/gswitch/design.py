@@ -1,0 +1,912 @@
+"""Design selection: all-fire / no-fire requirements, feasible ranges, margins, best design.
+
+A requirement is an environment described by a pulse (any shape of :mod:`gswitch.pulses`, with
+an optional ``start``): :class:`MustFire` (all-fire: the switch must close, e.g. a target impact
+of 400 g for 600 us) or :class:`MustNotFire` (no-fire: it must stay open, e.g. a 1.5 m drop on a
+hard floor, handling and transport shocks). :func:`drop_pulse` and :func:`velocity_change_pulse`
+turn a drop height or a velocity change and a pulse width into the equivalent pulse.
+
+:func:`feasible_range` finds the intervals of one design parameter (``stiffness``, ``gap``,
+``mass``, ``preload``, ``damping_ratio``) where every requirement is met: the closure verdict of
+every requirement is computed on a grid of the parameter (one batch per pulse shape), each flip
+of a verdict between two grid points is refined by batch bisection to a relative tolerance, and
+the per-requirement intervals are intersected. :func:`margin` says how far in peak the nearest
+threshold is; :func:`select` picks the design with the largest worst-case margin over one or two
+parameters (a grid, or exact candidate lists such as ``stiffness=[48, 68, 88]``).
+
+The closure verdicts come from :func:`gswitch.simulate.simulate` (the full model: preload,
+stops, contact law), the thresholds from :func:`gswitch.thresholds.critical_peak`.
+
+Source: gswitch DESIGN.md section 4 ("design"); Cui et al., Micromachines 2025, 16, 459,
+section 5 ("the inertial switch with the corresponding spring coefficient could be easily
+selected"); all-fire / no-fire terminology of MIL-STD-1316F (fuze design safety criteria).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, fields
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from . import pulses as _pulses
+from .errors import InputError, check_array
+from .pulses import G, Pulse
+from .switch import Switch
+
+__all__ = [
+    "MustFire",
+    "MustNotFire",
+    "Requirement",
+    "drop_pulse",
+    "velocity_change_pulse",
+    "margin",
+    "margins",
+    "feasible_range",
+    "FeasibleRange",
+    "select",
+    "Selection",
+    "PARAMETERS",
+]
+
+#: Design parameters that :func:`feasible_range` and :func:`select` can vary, with SI units.
+PARAMETERS: dict[str, str] = {
+    "stiffness": "N/m",
+    "gap": "m",
+    "mass": "kg",
+    "preload": "N",
+    "damping_ratio": "-",
+}
+_BISECTION_MAX = 200  # iterations; 2**-200 of a grid step is far below any useful rtol
+
+
+# ============================================================================ requirements
+def _check_pulse(owner: str, pulse: Any) -> None:
+    if not isinstance(pulse, Pulse):
+        raise InputError(
+            f"{owner}.pulse must be a gswitch pulse (HalfSine, Haversine, ...); got {pulse!r}"
+        )
+    if pulse.shape != ():
+        raise InputError(
+            f"{owner}.pulse must be a single pulse (scalar fields); got shape {pulse.shape}"
+        )
+
+
+@dataclass(frozen=True)
+class MustFire:
+    """All-fire requirement: the switch must close under ``pulse``.
+
+    Parameters
+    ----------
+    pulse : gswitch.pulses.Pulse
+        The environment (scalar fields; any shape, optional ``start``) [SI].
+    name : str
+        Label used in reports.
+
+    Examples
+    --------
+    >>> r = MustFire(_pulses.HalfSine(400 * G, 600e-6), "target impact")
+    >>> r.required_closed
+    True
+    """
+
+    pulse: Pulse
+    name: str = ""
+
+    #: The verdict the requirement asks for.
+    required_closed = True
+    kind = "must_fire"
+
+    def __post_init__(self) -> None:
+        _check_pulse("MustFire", self.pulse)
+        if not isinstance(self.name, str):
+            raise InputError(f"MustFire.name must be a str; got {self.name!r}")
+
+    @property
+    def label(self) -> str:
+        """``name`` or a description of the pulse."""
+        return self.name or _pulse_label(self.pulse)
+
+
+@dataclass(frozen=True)
+class MustNotFire:
+    """No-fire requirement: the switch must stay open under ``pulse``.
+
+    Parameters
+    ----------
+    pulse : gswitch.pulses.Pulse
+        The environment (scalar fields; any shape, optional ``start``) [SI].
+    name : str
+        Label used in reports.
+
+    Examples
+    --------
+    >>> MustNotFire(_pulses.HalfSine(100 * G, 1e-3), "handling").required_closed
+    False
+    """
+
+    pulse: Pulse
+    name: str = ""
+
+    required_closed = False
+    kind = "must_not_fire"
+
+    def __post_init__(self) -> None:
+        _check_pulse("MustNotFire", self.pulse)
+        if not isinstance(self.name, str):
+            raise InputError(f"MustNotFire.name must be a str; got {self.name!r}")
+
+    @property
+    def label(self) -> str:
+        """``name`` or a description of the pulse."""
+        return self.name or _pulse_label(self.pulse)
+
+
+Requirement = MustFire | MustNotFire
+
+
+def _pulse_label(pulse: Pulse) -> str:
+    text = f"{pulse.kind} {float(pulse.peak) / G:.4g} g"
+    if not isinstance(pulse, _pulses.Tabulated):
+        text += f" {float(pulse.width) * 1e6:.4g} us"
+    return text
+
+
+def _labels(reqs: Sequence[Requirement]) -> list[str]:
+    """Unique labels of the requirements (a repeated label gets ``" (2)"``, ...)."""
+    out: list[str] = []
+    for r in reqs:
+        label, k = r.label, 2
+        while label in out:
+            label, k = f"{r.label} ({k})", k + 1
+        out.append(label)
+    return out
+
+
+def _check_requirements(requirements: Any) -> list[Requirement]:
+    if isinstance(requirements, MustFire | MustNotFire):
+        return [requirements]
+    if not isinstance(requirements, Sequence) or isinstance(requirements, str):
+        raise InputError(
+            f"requirements must be a list of MustFire / MustNotFire; got {requirements!r}"
+        )
+    out = list(requirements)
+    if not out:
+        raise InputError("requirements must hold at least one MustFire or MustNotFire; got none")
+    for i, r in enumerate(out):
+        if not isinstance(r, MustFire | MustNotFire):
+            raise InputError(f"requirements[{i}] must be a MustFire or MustNotFire; got {r!r}")
+    return out
+
+
+# ============================================================================ environments
+def _shape_class(shape: Any) -> type[Pulse]:
+    if isinstance(shape, type) and issubclass(shape, Pulse):
+        cls = shape
+    else:
+        cls = _pulses.get_shape(shape)
+    if cls is _pulses.Tabulated:
+        raise InputError("shape must be a parametric pulse (half-sine, ...); got tabulated")
+    return cls
+
+
+def velocity_change_pulse(
+    dv: float, width: float, shape: str | type[Pulse] = "half-sine", start: float = 0.0,
+    **pulse_kwargs: float,
+) -> Pulse:
+    """The pulse of a given shape and width whose velocity change is ``dv``.
+
+    .. math:: a_0 = \\frac{\\Delta v}{I_1}, \\qquad I_1 = \\int a(t)\\,dt \\big|_{a_0 = 1}
+
+    with the impulse per unit peak ``I_1`` of the shape (its ``impulse`` property at peak 1):
+    ``2 t0/pi`` for a half-sine (``a0 = pi dv / (2 t0)``), ``t0/2`` for a haversine, triangle or
+    sawtooth (``a0 = 2 dv / t0``), ``t0`` for a rectangle, ``t0 - (tr + tf)/2`` for a trapezoid.
+
+    Parameters
+    ----------
+    dv : float
+        Velocity change ``Delta v`` [m/s] (> 0).
+    width : float
+        Pulse duration ``t0`` [s], > 0.
+    shape : str or pulse class
+        ``"half-sine"``, ``"haversine"``, ``"triangle"``, ``"rectangular"``, ``"trapezoid"``,
+        ``"initial-peak-sawtooth"``, ``"terminal-peak-sawtooth"`` or the class.
+    start : float
+        Start time [s].
+    **pulse_kwargs : float
+        Other fields of the shape (``rise``, ``fall`` of a trapezoid) [s].
+
+    Returns
+    -------
+    gswitch.pulses.Pulse
+        The pulse, of peak ``a0`` [m/s^2].
+
+    Notes
+    -----
+    Source: Harris' Shock and Vibration Handbook, 6th ed. (2010), ch. 8 (impulse of the standard
+    pulses); MIL-STD-810H Method 516.8 (velocity change of a shock pulse).
+
+    Examples
+    --------
+    >>> p = velocity_change_pulse(1.0, 1e-3)
+    >>> round(p.peak, 3)  # pi * 1 / (2 * 1e-3)
+    1570.796
+    """
+    dv = check_array("dv", dv, unit="m/s", positive=True)
+    width = check_array("width", width, unit="s", positive=True)
+    if np.ndim(dv) or np.ndim(width):
+        raise InputError("dv and width must be scalars (one pulse)")
+    cls = _shape_class(shape)
+    unit = cls(peak=1.0, width=width, start=start, **pulse_kwargs)
+    return unit.replace(peak=float(dv / unit.impulse))
+
+
+def drop_pulse(
+    height: float, width: float, shape: str | type[Pulse] = "half-sine", rebound: float = 0.0,
+    *, start: float = 0.0, gravity: float = G, **pulse_kwargs: float,
+) -> Pulse:
+    """The equivalent shock pulse of a free-fall drop on a hard surface.
+
+    .. math::
+
+        v = \\sqrt{2 g h}, \\qquad \\Delta v = (1 + e)\\, v, \\qquad
+        a_0 = \\frac{\\Delta v}{I_1}
+
+    The impact velocity ``v`` of a fall from height ``h``, the velocity change ``Delta v``
+    with a rebound (coefficient of restitution) ``e`` (0: no rebound, 1: full rebound), and the
+    peak ``a0`` of a pulse of the given shape and width with that velocity change
+    (:func:`velocity_change_pulse`; half-sine: ``a0 = pi Delta v / (2 t0)``, haversine:
+    ``a0 = 2 Delta v / t0``).
+
+    Parameters
+    ----------
+    height : float
+        Drop height ``h`` [m], > 0.
+    width : float
+        Pulse duration ``t0`` [s] (set by the floor and the packaging: about 0.1-1 ms on
+        concrete or steel), > 0.
+    shape : str or pulse class
+        Pulse shape (default half-sine).
+    rebound : float
+        Coefficient of restitution ``e`` [-], 0 to 1.
+    start : float
+        Start time [s].
+    gravity : float
+        Gravitational acceleration ``g`` [m/s^2] (default standard gravity).
+    **pulse_kwargs : float
+        Other fields of the shape (``rise``, ``fall`` of a trapezoid) [s].
+
+    Returns
+    -------
+    gswitch.pulses.Pulse
+        The equivalent pulse [m/s^2].
+
+    Notes
+    -----
+    Sources: MIL-STD-810H Method 516.8 (drop and shock velocity change); Harris' Shock and
+    Vibration Handbook, 6th ed. (2010), ch. 26 (drop: impact velocity ``sqrt(2 g h)``, velocity
+    change ``(1 + e) v``); MIL-STD-331D test C5 (1.5 m fuze safety drop).
+
+    Examples
+    --------
+    >>> p = drop_pulse(1.5, 100e-6)  # v = 5.42 m/s, a0 = 8.5e4 m/s^2 = 8.7e3 g
+    >>> round(p.peak / G)
+    8680
+    """
+    height = check_array("height", height, unit="m", positive=True)
+    rebound = check_array("rebound", rebound, unit="-", nonnegative=True)
+    gravity = check_array("gravity", gravity, unit="m/s^2", positive=True)
+    if rebound > 1:
+        raise InputError(f"rebound (coefficient of restitution) must be in [0, 1]; got {rebound}")
+    v = math.sqrt(2.0 * gravity * height)
+    return velocity_change_pulse((1.0 + rebound) * v, width, shape, start, **pulse_kwargs)
+
+
+# ============================================================================ batching helpers
+def _numeric_fields_only(pulse: Pulse) -> bool:
+    init = [f.name for f in fields(pulse) if f.init]  # type: ignore[arg-type]
+    return set(init) <= set(type(pulse)._units)
+
+
+def _groups(reqs: Sequence[Requirement]) -> list[list[int]]:
+    """Requirement indices grouped so that each group's pulses stack into one batch pulse."""
+    keyed: dict[Any, list[int]] = {}
+    for i, r in enumerate(reqs):
+        key = type(r.pulse) if _numeric_fields_only(r.pulse) else ("alone", i)
+        keyed.setdefault(key, []).append(i)
+    return list(keyed.values())
+
+
+def _stack(pulses_: Sequence[Pulse], index: np.ndarray) -> Pulse:
+    """One batch pulse whose case ``j`` is ``pulses_[index[j]]`` (same parametric type)."""
+    first = pulses_[int(index[0])]
+    if len(pulses_) == 1 or not _numeric_fields_only(first):
+        return first
+    values = {
+        k: np.array([float(getattr(pulses_[int(i)], k)) for i in index])
+        for k in type(first)._units
+    }
+    return type(first)(**values)
+
+
+def _base_switch(switch: Any) -> Switch:
+    if not isinstance(switch, Switch):
+        raise InputError(f"switch must be a gswitch.Switch; got {type(switch).__name__}")
+    for k, v in switch.numeric().items():
+        if hasattr(v, "sample"):
+            raise InputError(
+                f"Switch.{k} is a distribution; design selection uses nominal values "
+                "(use gswitch.reliability for tolerances)"
+            )
+        if np.ndim(v) != 0:
+            raise InputError(
+                f"Switch.{k} must be a scalar for design selection; got shape {np.shape(v)}"
+            )
+    return switch
+
+
+def _check_parameter(switch: Switch, parameter: Any) -> str:
+    if parameter not in PARAMETERS:
+        raise InputError(
+            f"parameter must be one of {list(PARAMETERS)}; got {parameter!r}"
+        )
+    if parameter == "damping_ratio" and switch.damping is not None:
+        raise InputError(
+            "parameter 'damping_ratio' cannot vary: the switch gives a damping coefficient "
+            "(Switch.damping); set damping=None to use a damping ratio"
+        )
+    return parameter
+
+
+def _with(switch: Switch, values: Mapping[str, Any]) -> Switch:
+    """The switch with design parameters set (arrays make a batch)."""
+    changes: dict[str, Any] = dict(values)
+    if "preload" in changes and switch.back_stop is None:
+        # a batch shares one back-stop flag: keep the stop for every preload (F0 = 0 included)
+        changes["back_stop"] = True
+    return switch.replace(**changes)
+
+
+def _closed_cases(
+    switch: Switch,
+    reqs: Sequence[Requirement],
+    values: Mapping[str, np.ndarray],
+    req_index: np.ndarray,
+    duration: float | None,
+) -> np.ndarray:
+    """Closure verdict of case ``j`` = (parameters ``values[.][j]``, ``reqs[req_index[j]]``).
+
+    One :func:`~gswitch.simulate.simulate` batch per group of stackable pulses.
+    """
+    from .simulate import simulate
+
+    closed = np.zeros(req_index.shape, dtype=bool)
+    for group in _groups(reqs):
+        mask = np.isin(req_index, group)
+        if not mask.any():
+            continue
+        sw = _with(switch, {k: np.asarray(v)[mask] for k, v in values.items()})
+        pulse = _stack([r.pulse for r in reqs], req_index[mask])
+        r = simulate(sw, pulse, duration)
+        closed[mask] = np.broadcast_to(np.asarray(r.closed, dtype=bool), (int(mask.sum()),))
+    return closed
+
+
+# ============================================================================ margins
+def _critical(switch: Switch, pulse: Pulse, duration: float | None, rtol: float) -> np.ndarray:
+    """Lowest closing peak [m/s^2] of ``pulse``'s shape and timing for every switch case."""
+    if isinstance(pulse, _pulses.Tabulated):
+        return _critical_by_scaling(switch, pulse, duration, rtol)
+    from .thresholds import critical_peak
+
+    extra = {k: float(v) for k, v in pulse.numeric().items() if k not in ("peak", "width")}
+    crit = critical_peak(
+        switch, float(pulse.width), type(pulse), duration, rtol=rtol, pulse_kwargs=extra or None
+    )
+    crit = np.asarray(crit, dtype=float)
+    return np.where(np.isnan(crit), np.inf, crit)  # never closes within the search: no threshold
+
+
+def _critical_by_scaling(
+    switch: Switch, pulse: Pulse, duration: float | None, rtol: float
+) -> np.ndarray:
+    """Batch bisection on the peak of a (tabulated) pulse: lowest scaled peak that closes."""
+    from .simulate import simulate
+
+    shape = switch.shape
+    ref = abs(float(pulse.peak)) or 1.0
+    lo = np.full(shape, 0.0)
+    hi = np.full(shape, ref)
+    closed_hi = np.asarray(simulate(switch, pulse.replace(peak=hi), duration).closed)
+    for _ in range(60):  # grow the bracket up to 2**60 x the given peak
+        if closed_hi.all():
+            break
+        lo = np.where(closed_hi, lo, hi)
+        hi = np.where(closed_hi, hi, 2.0 * hi)
+        closed_hi = np.asarray(simulate(switch, pulse.replace(peak=hi), duration).closed)
+    never = ~closed_hi
+    for _ in range(_BISECTION_MAX):
+        if np.all((hi - lo <= rtol * hi) | never):
+            break
+        mid = 0.5 * (lo + hi)
+        c = np.asarray(simulate(switch, pulse.replace(peak=mid), duration).closed)
+        hi, lo = np.where(c, mid, hi), np.where(c, lo, mid)
+    return np.where(never, np.inf, hi)
+
+
+def _margin_from(req: Requirement, crit: np.ndarray) -> np.ndarray:
+    peak = float(req.pulse.peak)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        if req.required_closed:
+            m = np.where(np.isinf(crit), -1.0, (peak - crit) / crit)
+        else:
+            m = np.where(np.isinf(crit), 1.0, (crit - peak) / crit)
+    return m
+
+
+def margin(
+    switch: Switch, requirement: Requirement, duration: float | None = None, *,
+    rtol: float = 1e-6,
+) -> float | np.ndarray:
+    """Margin of a requirement: how far in peak the nearest closure threshold is.
+
+    .. math::
+
+        \\text{all-fire:}\\ \\ \\mu = \\frac{a_0 - a_c}{a_c}, \\qquad
+        \\text{no-fire:}\\ \\ \\mu = \\frac{a_c - a_0}{a_c}
+
+    with ``a0`` the requirement pulse's peak and ``a_c`` the critical (lowest closing) peak of a
+    pulse of the same shape, width and start (:func:`gswitch.thresholds.critical_peak`).
+    ``mu >= 0``: the requirement is met, with ``mu`` as the relative reserve in peak;
+    ``mu < 0``: violated. A switch that never closes has ``a_c = inf``: ``mu = -1`` for an
+    all-fire, ``+1`` for a no-fire requirement.
+
+    Parameters
+    ----------
+    switch : Switch
+        The design (array fields give a batch of margins).
+    requirement : MustFire or MustNotFire
+        The requirement.
+    duration : float, optional
+        Observation window [s]; None: the whole response.
+    rtol : float
+        Relative tolerance of the critical peak.
+
+    Returns
+    -------
+    float or ndarray
+        ``mu`` [-] of the switch's batch shape.
+    """
+    (req,) = _check_requirements([requirement])
+    if not isinstance(switch, Switch):
+        raise InputError(f"switch must be a gswitch.Switch; got {type(switch).__name__}")
+    m = _margin_from(req, _critical(switch, req.pulse, duration, rtol))
+    return float(m) if np.ndim(m) == 0 else m
+
+
+def margins(
+    switch: Switch, requirements: Sequence[Requirement], duration: float | None = None, *,
+    rtol: float = 1e-6,
+) -> np.ndarray:
+    """Margins of several requirements, shape ``switch.shape + (n_requirements,)`` [-].
+
+    Requirements whose pulses differ only in peak share one critical-peak search.
+
+    Parameters
+    ----------
+    switch : Switch
+        The design (array fields give a batch).
+    requirements : list of MustFire / MustNotFire
+    duration : float, optional
+        Observation window [s].
+    rtol : float
+        Relative tolerance of the critical peaks.
+
+    Returns
+    -------
+    ndarray
+        :func:`margin` of each requirement along the last axis [-].
+    """
+    reqs = _check_requirements(requirements)
+    out = np.empty(switch.shape + (len(reqs),))
+    cache: dict[Any, np.ndarray] = {}
+    for i, r in enumerate(reqs):
+        key = (type(r.pulse), tuple(
+            (k, float(v)) for k, v in r.pulse.numeric().items() if k != "peak"
+        )) if _numeric_fields_only(r.pulse) else ("alone", i)
+        if key not in cache:
+            cache[key] = np.broadcast_to(_critical(switch, r.pulse, duration, rtol), switch.shape)
+        out[..., i] = _margin_from(r, cache[key])
+    return out
+
+
+# ============================================================================ feasible range
+def _grid(bounds: tuple[float, float], n: int) -> tuple[np.ndarray, bool]:
+    lo, hi = bounds
+    log = lo > 0 and hi / lo > 10.0
+    g = np.geomspace(lo, hi, n) if log else np.linspace(lo, hi, n)
+    g[0], g[-1] = lo, hi
+    return g, log
+
+
+def _check_bounds(parameter: str, bounds: Any) -> tuple[float, float]:
+    try:
+        lo, hi = bounds
+    except (TypeError, ValueError):
+        raise InputError(
+            f"bounds of {parameter} must be (low, high) [{PARAMETERS[parameter]}]; got {bounds!r}"
+        ) from None
+    positive = parameter in ("stiffness", "gap", "mass")
+    lo = float(check_array(f"bounds of {parameter}", lo, unit=PARAMETERS[parameter],
+                           positive=positive, nonnegative=True))
+    hi = float(check_array(f"bounds of {parameter}", hi, unit=PARAMETERS[parameter],
+                           positive=positive, nonnegative=True))
+    if not hi > lo:
+        raise InputError(f"bounds of {parameter} must have high > low; got ({lo!r}, {hi!r})")
+    return lo, hi
+
+
+@dataclass
+class FeasibleRange:
+    """Where every requirement is met along one design parameter.
+
+    Attributes
+    ----------
+    parameter : str
+        The design parameter (``stiffness``, ``gap``, ...).
+    bounds : (float, float)
+        The searched range [SI unit of the parameter].
+    intervals : list of (float, float)
+        Feasible intervals ``(low, high)`` [SI unit of the parameter], sorted; empty when no
+        value meets every requirement. An end equal to a bound is the bound, not a flip.
+    requirement_intervals : list of list of (float, float)
+        The intervals where each requirement alone is met.
+    flips : list of list of float
+        The values where each requirement's verdict flips, refined to ``rtol`` [SI unit].
+    grid : ndarray
+        The scanned values [SI unit].
+    satisfied : ndarray of bool
+        Verdict of each requirement at each grid value, shape ``(n_grid, n_requirements)``.
+    requirements : list of MustFire / MustNotFire
+    rtol : float
+        Relative tolerance of the refined flips.
+    """
+
+    parameter: str
+    bounds: tuple[float, float]
+    intervals: list[tuple[float, float]]
+    requirement_intervals: list[list[tuple[float, float]]]
+    flips: list[list[float]]
+    grid: np.ndarray
+    satisfied: np.ndarray
+    requirements: list[Requirement]
+    rtol: float
+    switch: Switch = field(repr=False)
+    duration: float | None = None
+
+    @property
+    def feasible(self) -> bool:
+        """Whether any value of the parameter meets every requirement."""
+        return bool(self.intervals)
+
+    def margins(self, at: float, *, rtol: float = 1e-6) -> dict[str, float]:
+        """Margin of each requirement (:func:`margin`) at ``parameter = at``.
+
+        Parameters
+        ----------
+        at : float
+            Value of the parameter [SI unit].
+        rtol : float
+            Relative tolerance of the critical peaks.
+
+        Returns
+        -------
+        dict of str to float
+            Requirement label -> margin [-] (>= 0: met).
+        """
+        at = float(check_array(self.parameter, at, unit=PARAMETERS[self.parameter]))
+        sw = _with(self.switch, {self.parameter: at})
+        m = margins(sw, self.requirements, self.duration, rtol=rtol)
+        return {lab: float(v) for lab, v in zip(_labels(self.requirements), m, strict=True)}
+
+    def to_pandas(self):
+        """The feasible intervals as a ``pandas.DataFrame`` (columns low, high) [SI unit]."""
+        import pandas as pd
+
+        return pd.DataFrame(self.intervals, columns=["low", "high"])
+
+
+def feasible_range(
+    switch: Switch,
+    parameter: str,
+    requirements: Sequence[Requirement],
+    bounds: tuple[float, float],
+    duration: float | None = None,
+    *,
+    n_grid: int = 64,
+    rtol: float = 1e-6,
+) -> FeasibleRange:
+    """Intervals of one design parameter for which every requirement is met.
+
+    The closure verdict of every requirement is computed at ``n_grid`` values of the parameter
+    (log-spaced when the bounds span more than a decade), as one simulation batch of all grid
+    values x all requirements (one batch per pulse shape). Each flip of a requirement's verdict
+    between two neighbouring grid values is refined by batch bisection (all flips at once) until
+    the bracket is below ``rtol`` relative; each requirement's intervals are then intersected.
+
+    Parameters
+    ----------
+    switch : Switch
+        The design (scalar fields); ``parameter`` is varied, the rest held.
+    parameter : {"stiffness", "gap", "mass", "preload", "damping_ratio"}
+        The parameter to vary.
+    requirements : list of MustFire / MustNotFire
+        What the design must meet.
+    bounds : (float, float)
+        Range searched [SI unit of the parameter: N/m, m, kg, N, -].
+    duration : float, optional
+        Observation window [s]; None: the whole response.
+    n_grid : int
+        Grid values (>= 2). Two flips of one requirement between neighbouring grid values (a
+        feasible island narrower than a grid step) are not seen: raise ``n_grid`` to resolve them.
+    rtol : float
+        Relative tolerance of the interval ends.
+
+    Returns
+    -------
+    FeasibleRange
+
+    Notes
+    -----
+    For a linear switch (no preload, no contact law) every bound is exact to ``rtol``: e.g. the
+    upper gap bound of an all-fire requirement is the maximum displacement of that pulse
+    (:func:`gswitch.theory.peak`), since the switch closes iff ``d <= dm``.
+
+    Examples
+    --------
+    >>> sw = Switch(mass=0.067e-3, stiffness=48.0, gap=0.53e-3)
+    >>> fr = feasible_range(sw, "gap", [MustFire(_pulses.HalfSine(100 * G, 600e-6))],
+    ...                     (0.1e-3, 2e-3))
+    >>> round(fr.intervals[0][1] * 1e3, 4)  # [mm]: dm of the pulse
+    0.6058
+    """
+    switch = _base_switch(switch)
+    parameter = _check_parameter(switch, parameter)
+    reqs = _check_requirements(requirements)
+    lo, hi = _check_bounds(parameter, bounds)
+    if not isinstance(n_grid, int | np.integer) or isinstance(n_grid, bool) or n_grid < 2:
+        raise InputError(f"n_grid must be an integer >= 2; got {n_grid!r}")
+    rtol = float(check_array("rtol", rtol, unit="-", positive=True))
+    grid, log = _grid((lo, hi), int(n_grid))
+    n_req = len(reqs)
+    required = np.array([r.required_closed for r in reqs])
+
+    values = np.repeat(grid, n_req)
+    req_index = np.tile(np.arange(n_req), grid.size)
+    closed = _closed_cases(switch, reqs, {parameter: values}, req_index, duration)
+    satisfied = (closed.reshape(grid.size, n_req) == required[None, :])
+
+    # every flip: (requirement, grid index i) with satisfied[i] != satisfied[i + 1]
+    flip_req, flip_i = [], []
+    for j in range(n_req):
+        (idx,) = np.nonzero(satisfied[1:, j] != satisfied[:-1, j])
+        flip_req.extend([j] * idx.size)
+        flip_i.extend(idx.tolist())
+    flip_req_a = np.asarray(flip_req, dtype=int)
+    a = grid[np.asarray(flip_i, dtype=int)]
+    b = grid[np.asarray(flip_i, dtype=int) + 1]
+    sat_a = satisfied[np.asarray(flip_i, dtype=int), flip_req_a] if flip_i else np.zeros(0, bool)
+    for _ in range(_BISECTION_MAX):
+        if a.size == 0 or np.all(b - a <= rtol * np.maximum(np.abs(a), np.abs(b))):
+            break
+        mid = np.sqrt(a * b) if log else 0.5 * (a + b)
+        c = _closed_cases(switch, reqs, {parameter: mid}, flip_req_a, duration)
+        sat_mid = c == required[flip_req_a]
+        same = sat_mid == sat_a  # the flip lies in (mid, b)
+        a, b = np.where(same, mid, a), np.where(same, b, mid)
+    # the flip value: the side where the verdict is the closure (closed) verdict is exact for
+    # "closes iff param <= x" or ">= x"; report the midpoint of a bracket below rtol
+    edge = 0.5 * (a + b)
+
+    flips: list[list[float]] = [[] for _ in range(n_req)]
+    req_intervals: list[list[tuple[float, float]]] = []
+    for j in range(n_req):
+        sel = flip_req_a == j
+        fvals = edge[sel]
+        fidx = np.asarray(flip_i, dtype=int)[sel]
+        flips[j] = fvals.tolist()
+        intervals = []
+        start = lo if satisfied[0, j] else None
+        for i, x in zip(fidx, fvals, strict=True):
+            if satisfied[i, j]:  # met -> not met
+                intervals.append((start, float(x)))
+                start = None
+            else:
+                start = float(x)
+        if start is not None:
+            intervals.append((start, hi))
+        req_intervals.append([(float(s), float(e)) for s, e in intervals])
+    feasible = req_intervals[0]
+    for other in req_intervals[1:]:
+        feasible = _intersect(feasible, other)
+    return FeasibleRange(
+        parameter=parameter,
+        bounds=(lo, hi),
+        intervals=feasible,
+        requirement_intervals=req_intervals,
+        flips=flips,
+        grid=grid,
+        satisfied=satisfied,
+        requirements=reqs,
+        rtol=rtol,
+        switch=switch,
+        duration=duration,
+    )
+
+
+def _intersect(
+    a: list[tuple[float, float]], b: list[tuple[float, float]]
+) -> list[tuple[float, float]]:
+    out, i, j = [], 0, 0
+    while i < len(a) and j < len(b):
+        lo, hi = max(a[i][0], b[j][0]), min(a[i][1], b[j][1])
+        if lo < hi:
+            out.append((lo, hi))
+        if a[i][1] < b[j][1]:
+            i += 1
+        else:
+            j += 1
+    return out
+
+
+# ============================================================================ selection
+@dataclass
+class Selection:
+    """The design with the largest worst-case margin, and the maps behind the choice.
+
+    Attributes
+    ----------
+    design : dict of str to float
+        The chosen value of each parameter [SI units].
+    margin : float
+        Worst-case (smallest) margin of the chosen design [-] (>= 0: every requirement met).
+    margins : dict of str to float
+        Margin of each requirement at the chosen design [-].
+    limiting : str
+        Label of the requirement with the smallest margin there.
+    feasible : xarray.DataArray
+        Whether every requirement is met, over the parameter dims (bool).
+    worst_margin : xarray.DataArray
+        Worst-case margin over the parameter dims [-].
+    margin_map : xarray.DataArray
+        Margin of each requirement, dims ``(*parameters, "requirement")`` [-].
+    requirements : list of MustFire / MustNotFire
+    """
+
+    design: dict[str, float]
+    margin: float
+    margins: dict[str, float]
+    limiting: str
+    feasible: xr.DataArray
+    worst_margin: xr.DataArray
+    margin_map: xr.DataArray
+    requirements: list[Requirement]
+
+    @property
+    def any_feasible(self) -> bool:
+        """Whether any design of the grid (or candidate list) meets every requirement."""
+        return bool(self.feasible.values.any())
+
+    def to_pandas(self):
+        """Every evaluated design with its margins (``pandas.DataFrame``, SI units)."""
+        df = self.margin_map.to_pandas() if self.margin_map.ndim == 2 else None
+        if df is not None:
+            df = df.copy()
+            df["worst"] = self.worst_margin.to_pandas()
+            df["feasible"] = self.feasible.to_pandas()
+            return df.reset_index()
+        table = self.margin_map.to_dataframe(name="margin").unstack("requirement")
+        table.columns = [c[1] for c in table.columns]
+        table["worst"] = self.worst_margin.to_dataframe(name="w")["w"]
+        table["feasible"] = self.feasible.to_dataframe(name="f")["f"]
+        return table.reset_index()
+
+
+def _axis(switch: Switch, name: str, spec: Any, n: int) -> np.ndarray:
+    _check_parameter(switch, name)
+    if isinstance(spec, tuple):
+        lo, hi = _check_bounds(name, spec)
+        return _grid((lo, hi), n)[0]
+    if isinstance(spec, list | np.ndarray):
+        values = np.asarray(
+            check_array(f"candidates of {name}", spec, unit=PARAMETERS[name], nonnegative=True)
+        ).ravel()
+        if values.size == 0:
+            raise InputError(f"candidates of {name} must not be empty")
+        return values
+    raise InputError(
+        f"parameters[{name!r}] must be a (low, high) tuple of bounds or a list of candidate "
+        f"values [{PARAMETERS[name]}]; got {spec!r}"
+    )
+
+
+def select(
+    switch: Switch,
+    parameters: Mapping[str, tuple[float, float] | Sequence[float]],
+    requirements: Sequence[Requirement],
+    duration: float | None = None,
+    *,
+    n_grid: int | None = None,
+    rtol: float = 1e-6,
+) -> Selection:
+    """Pick the design with the largest worst-case margin over one or two parameters.
+
+    .. math:: x^* = \\arg\\max_x \\min_r \\mu_r(x)
+
+    with ``mu_r`` the margin of requirement ``r`` (:func:`margin`). Every design of the grid
+    (or candidate list) is evaluated in one batch per pulse shape.
+
+    Parameters
+    ----------
+    switch : Switch
+        The base design (scalar fields).
+    parameters : dict
+        One or two parameter names (``stiffness``, ``gap``, ``mass``, ``preload``,
+        ``damping_ratio``) to a ``(low, high)`` tuple of bounds (a grid of ``n_grid`` values,
+        log-spaced when they span more than a decade) or a list of candidate values evaluated
+        exactly (e.g. ``{"stiffness": [48.0, 68.0, 88.0]}``) [SI units].
+    requirements : list of MustFire / MustNotFire
+    duration : float, optional
+        Observation window [s].
+    n_grid : int, optional
+        Grid values per bounded parameter; default 64 for one parameter, 24 for two.
+    rtol : float
+        Relative tolerance of the critical peaks behind the margins.
+
+    Returns
+    -------
+    Selection
+        The best grid point (narrow the bounds to refine it), with the feasibility and margin
+        maps.
+    """
+    switch = _base_switch(switch)
+    reqs = _check_requirements(requirements)
+    if not isinstance(parameters, Mapping) or not 1 <= len(parameters) <= 2:
+        raise InputError(
+            f"parameters must be a dict of one or two design parameters; got {parameters!r}"
+        )
+    if n_grid is None:
+        n_grid = 64 if len(parameters) == 1 else 24
+    if not isinstance(n_grid, int | np.integer) or isinstance(n_grid, bool) or n_grid < 2:
+        raise InputError(f"n_grid must be an integer >= 2; got {n_grid!r}")
+    names = list(parameters)
+    axes = [_axis(switch, k, parameters[k], int(n_grid)) for k in names]
+    mesh = np.meshgrid(*axes, indexing="ij")
+    sw = _with(switch, dict(zip(names, mesh, strict=True)))
+    m = margins(sw, reqs, duration, rtol=rtol)  # shape (*axes, n_req)
+    worst = m.min(axis=-1)
+    flat = int(np.nanargmax(worst))
+    best = np.unravel_index(flat, worst.shape)
+    coords = {k: (k, a, {"units": PARAMETERS[k]}) for k, a in zip(names, axes, strict=True)}
+    labels = _labels(reqs)
+    margin_map = xr.DataArray(
+        m, dims=(*names, "requirement"), coords={**coords, "requirement": labels},
+        name="margin", attrs={"units": "-"},
+    )
+    worst_da = xr.DataArray(worst, dims=names, coords=coords, name="worst_margin",
+                            attrs={"units": "-"})
+    feasible = xr.DataArray(worst >= 0, dims=names, coords=coords, name="feasible")
+    at = m[best]
+    return Selection(
+        design={k: float(a[i]) for k, a, i in zip(names, axes, best, strict=True)},
+        margin=float(worst[best]),
+        margins={lab: float(v) for lab, v in zip(labels, at, strict=True)},
+        limiting=labels[int(np.argmin(at))],
+        feasible=feasible,
+        worst_margin=worst_da,
+        margin_map=margin_map,
+        requirements=reqs,
+    )

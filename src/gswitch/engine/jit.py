@@ -1,0 +1,504 @@
+"""Compiled per-case kernel for the closed-form modes (numba), run over a batch in parallel.
+
+The same hybrid model and the same closed forms as :mod:`gswitch.engine.core` (modes STUCK,
+FREE and Kelvin-Voigt contact; no contact law = free passage through the gap), written as a
+scalar event loop per case and compiled with numba, with the batch spread over the cores
+(``numba.prange``). It is an independent second implementation: the test-suite checks the two
+against each other and against scipy. Nonlinear contact laws stay on the vectorised engine.
+
+Events are searched on 16 samples per period of the fastest component; the scan stops at the
+first sample interval holding an event (direct sign change, or a crest of the event function
+that pokes through the level between samples), which is then refined by safeguarded Newton on
+the closed form.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+try:  # numba is a dependency; keep the package importable without it (numpy engine fallback)
+    import numba as nb
+
+    HAVE_NUMBA = True
+except ImportError:  # pragma: no cover
+    HAVE_NUMBA = False
+
+__all__ = ["HAVE_NUMBA", "run", "supports"]
+
+FREE, STUCK, KV = 0, 1, 2
+_SUB = 16
+_NP = 18  # phase coefficient count
+_MAXC = 64  # stored contact intervals per case
+
+
+def supports(inp) -> bool:
+    """Whether the compiled kernel handles this batch (no contact law, or Kelvin-Voigt)."""
+    if not HAVE_NUMBA:
+        return False
+    return inp.contact_kind is None or getattr(inp.contact_kind, "linear", False)
+
+
+if HAVE_NUMBA:
+    jit = nb.njit(cache=True, fastmath=False)
+
+    @jit
+    def _sinc(x):
+        if abs(x) < 1e-8:
+            return 1.0 - x * x / 6.0
+        return math.sin(x) / x
+
+    @jit
+    def _make(P, u0, v0, sig, wn2, p0, p1, S, C, w):
+        beta2 = wn2 - sig * sig
+        under = beta2 >= 0.0
+        beta = math.sqrt(beta2) if under else 0.0
+        gam = 0.0 if under else math.sqrt(-beta2)
+        und = sig == 0.0
+        A1 = p1 / wn2
+        A0 = (p0 - 2.0 * sig * A1) / wn2
+        X = 0.0
+        Y = 0.0
+        if not und:
+            D = wn2 - w * w
+            E = 2.0 * sig * w
+            det = D * D + E * E
+            X = (D * S + E * C) / det
+            Y = (D * C - E * S) / det
+        P[0] = sig
+        P[1] = wn2
+        P[2] = p0
+        P[3] = p1
+        P[4] = S
+        P[5] = C
+        P[6] = w
+        P[7] = beta
+        P[8] = gam
+        P[9] = 1.0 if under else 0.0
+        P[10] = 1.0 if und else 0.0
+        P[11] = A0
+        P[12] = A1
+        P[13] = X
+        P[14] = Y
+        P[15] = u0 - A0 - Y
+        P[16] = v0 - A1 - w * X
+        P[17] = math.sqrt(wn2)
+
+    @jit
+    def _eval(P, tau):
+        sig = P[0]
+        wn2 = P[1]
+        w = P[6]
+        S = P[4]
+        C = P[5]
+        y0 = P[15]
+        yd0 = P[16]
+        if P[9] > 0.5:
+            e = math.exp(-sig * tau)
+            eC = e * math.cos(P[7] * tau)
+            eS = e * tau * _sinc(P[7] * tau)
+        else:
+            gam = P[8]
+            r2 = sig + gam
+            r1 = wn2 / r2
+            E1 = math.exp(-r1 * tau)
+            E2 = math.exp(-r2 * tau)
+            eC = 0.5 * (E1 + E2)
+            eS = -E1 * math.expm1(-2.0 * gam * tau) / (2.0 * gam)
+        u = y0 * eC + (yd0 + sig * y0) * eS + P[11] + P[12] * tau
+        v = yd0 * eC - (sig * yd0 + wn2 * y0) * eS + P[12]
+        sw = math.sin(w * tau)
+        cw = math.cos(w * tau)
+        if P[10] > 0.5:
+            if S != 0.0 or C != 0.0:
+                wn = P[17]
+                Sig = w + wn
+                dl = w - wn
+                sc = _sinc(0.5 * dl * tau)
+                sS = math.sin(0.5 * Sig * tau)
+                cS = math.cos(0.5 * Sig * tau)
+                swn = math.sin(wn * tau)
+                iS = 1.0 / Sig
+                u += -S * iS * (tau * cS * sc - swn / wn) + C * iS * tau * sS * sc
+                v += S * w * iS * tau * sS * sc + C * iS * (w * tau * cS * sc + swn)
+        else:
+            u += P[13] * sw + P[14] * cw
+            v += w * (P[13] * cw - P[14] * sw)
+        f = P[2] + P[3] * tau + S * sw + C * cw
+        a = f - 2.0 * sig * v - wn2 * u
+        return u, v, a
+
+    @jit
+    def _forcing(P, tau):
+        w = P[6]
+        sw = math.sin(w * tau)
+        cw = math.cos(w * tau)
+        f = P[2] + P[3] * tau + P[4] * sw + P[5] * cw
+        fd = P[3] + w * (P[4] * cw - P[5] * sw)
+        fdd = -w * w * (P[4] * sw + P[5] * cw)
+        return f, fd, fdd
+
+    @jit
+    def _efun(kind, P, tau, d, K, Cc):
+        """Event function value and two derivatives; events are up-crossings of zero."""
+        if kind == 4:  # release from the stop: net forcing per unit mass
+            return _forcing(P, tau)
+        u, v, a = _eval(P, tau)
+        f, fd, fdd = _forcing(P, tau)
+        j = fd - 2.0 * P[0] * a - P[1] * v
+        sn = fdd - 2.0 * P[0] * j - P[1] * a
+        if kind == 0:  # reach the gap
+            return u - d, v, a
+        if kind == 1:  # leave the gap region
+            return d - u, -v, -a
+        if kind == 2:  # crest
+            return -v, -a, -j
+        if kind == 3:  # back stop
+            return -u, -v, -a
+        if kind == 5:  # KV force falls to zero
+            return -(K * (u - d) + Cc * v), -(K * v + Cc * a), -(K * a + Cc * j)
+        if kind == 6:  # KV force peak
+            return -(K * v + Cc * a), -(K * a + Cc * j), -(K * j + Cc * sn)
+        # kind 7: KV force rises again while past the gap
+        if u <= d:
+            return -1.0, 0.0, 0.0
+        return K * (u - d) + Cc * v, K * v + Cc * a, K * a + Cc * j
+
+    @jit
+    def _newton(kind, deriv, P, lo, hi, flo, fhi, d, K, Cc):
+        """Root of the event function (deriv=0) or of its derivative (deriv=1) in [lo, hi]."""
+        if flo == 0.0:
+            return lo
+        if fhi == 0.0:
+            return hi
+        if flo < 0.0:
+            a, b = lo, hi
+        else:
+            a, b = hi, lo
+        x = lo - flo * (hi - lo) / (fhi - flo)
+        if not (min(lo, hi) < x < max(lo, hi)):
+            x = 0.5 * (lo + hi)
+        scale = max(abs(lo), abs(hi), abs(hi - lo))
+        tol = 1e-13 * scale
+        for _ in range(80):
+            f0, f1, f2 = _efun(kind, P, x, d, K, Cc)
+            if deriv == 1:
+                f, df = f1, f2
+            else:
+                f, df = f0, f1
+            if f == 0.0:
+                return x
+            if f < 0.0:
+                a = x
+            else:
+                b = x
+            xn = x - f / df if df != 0.0 else 0.5 * (a + b)
+            if not (min(a, b) <= xn <= max(a, b)) or not math.isfinite(xn):
+                xn = 0.5 * (a + b)
+            if abs(xn - x) <= tol or abs(b - a) <= tol:
+                return xn
+            x = xn
+        return x
+
+    @jit
+    def _scan(P, kinds, nk, tau0, span, d, K, Cc):
+        """First event in (tau0, tau0+span]: returns (tau, kind) or (inf, -1)."""
+        fa = np.empty(8)
+        pa = np.empty(8)
+        fb = np.empty(8)
+        pb = np.empty(8)
+        for q in range(nk):
+            f0, f1, _ = _efun(kinds[q], P, tau0, d, K, Cc)
+            fa[q] = f0
+            pa[q] = f1
+        ta = tau0
+        eps = tau0 + 1e-10 * span
+        for s in range(1, _SUB + 1):
+            tb = tau0 + span * s / _SUB
+            best = np.inf
+            bk = -1
+            for q in range(nk):
+                kq = kinds[q]
+                f0, f1, _ = _efun(kq, P, tb, d, K, Cc)
+                fb[q] = f0
+                pb[q] = f1
+                r = np.inf
+                if fa[q] < 0.0 and f0 >= 0.0:
+                    r = _newton(kq, 0, P, ta, tb, fa[q], f0, d, K, Cc)
+                elif fa[q] < 0.0 and f0 < 0.0 and pa[q] > 0.0 and f1 <= 0.0:
+                    tc = _newton(kq, 1, P, ta, tb, pa[q], f1, d, K, Cc)
+                    fc, _, _ = _efun(kq, P, tc, d, K, Cc)
+                    if fc >= 0.0:
+                        r = _newton(kq, 0, P, ta, tc, fa[q], fc, d, K, Cc)
+                if r > eps and r < best:
+                    best = r
+                    bk = kq
+            if bk >= 0:
+                return best, bk
+            for q in range(nk):
+                fa[q] = fb[q]
+                pa[q] = pb[q]
+            ta = tb
+        return np.inf, -1
+
+    @jit
+    def _case(i, m, k, c, d, F0, g, stop, edges, c0, c1, s, cc, w, horizon, early, K, Cc,
+              kv, u_init, v_init, t_eval, o_f, o_i, c_on, c_off, h_u, h_v, h_p, max_events):
+        p = c0.shape[1]
+        pend = edges[i, p]
+        hz = horizon[i]
+        if early:
+            hz = min(hz, pend + 2.0 * 2.0 * math.pi / math.sqrt(k / m))
+        P = np.empty(_NP)
+        kinds = np.empty(8, np.int64)
+        t = 0.0
+        u = u_init
+        v = v_init
+        mode = STUCK if (stop and u <= 0.0 and v <= 0.0) else FREE
+        closure = np.nan
+        umax = u
+        tmax = 0.0
+        pmax = 0.0
+        on = np.nan
+        nc = 0
+        cdur = 0.0
+        first = 0.0
+        status = 0
+        nev = 0
+        nrec = t_eval.shape[1] if t_eval.shape[0] > 0 else 0
+        ir = 0
+        while True:
+            # ---- phase set-up at time t
+            j = -1
+            for q in range(p + 1):
+                if edges[i, q] <= t:
+                    j = q
+            if 0 <= j < p:
+                seg_end = edges[i, j + 1]
+                s0 = t - edges[i, j]
+                a0 = c0[i, j]
+                a1 = c1[i, j]
+                S = s[i, j]
+                Cq = cc[i, j]
+                ww = w[i, j]
+            else:
+                seg_end = edges[i, 0] if j < 0 else np.inf
+                s0 = 0.0
+                a0 = 0.0
+                a1 = 0.0
+                S = 0.0
+                Cq = 0.0
+                ww = 0.0
+            sw0 = math.sin(ww * s0)
+            cw0 = math.cos(ww * s0)
+            kk = k
+            cq = c
+            p0 = g * (a0 + a1 * s0) - F0 / m
+            if mode == KV:
+                kk += K
+                cq += Cc
+                p0 += K * d / m
+            _make(P, u, v, cq / (2 * m), kk / m, p0, g * a1, g * (S * cw0 - Cq * sw0),
+                  g * (S * sw0 + Cq * cw0), ww)
+            t0 = t
+            tend = max(min(seg_end, hz) - t, 0.0)
+            if early and mode == STUCK and t >= pend:
+                break
+            if t >= hz:
+                break
+            tau = 0.0
+            newphase = False
+            while not newphase:
+                nev += 1
+                if nev > max_events:
+                    status = 1
+                    break
+                nk = 0
+                if mode == STUCK:
+                    kinds[0] = 4
+                    nk = 1
+                elif mode == FREE:
+                    kinds[0] = 0
+                    kinds[1] = 2
+                    nk = 2
+                    if u > d:
+                        kinds[nk] = 1
+                        nk += 1
+                        if kv:
+                            kinds[nk] = 7
+                            nk += 1
+                    if stop:
+                        kinds[nk] = 3
+                        nk += 1
+                else:
+                    kinds[0] = 5
+                    kinds[1] = 2
+                    kinds[2] = 6
+                    nk = 3
+                wf = max(P[17], P[6], P[0])
+                span = min(2.0 * math.pi / wf, tend - tau)
+                tev, kev = _scan(P, kinds, nk, tau, span, d, K, Cc)
+                tnew = tev if kev >= 0 else tau + span
+                # history samples in [t0 + tau, t0 + tnew)
+                tw = t0 + tnew
+                last = kev < 0 and tnew >= tend
+                while ir < nrec and (t_eval[i, ir] < tw or (last and t_eval[i, ir] <= tw)):
+                    if mode == STUCK:
+                        h_u[i, ir] = 0.0
+                        h_v[i, ir] = 0.0
+                    else:
+                        uu, vv, _ = _eval(P, t_eval[i, ir] - t0)
+                        h_u[i, ir] = uu
+                        h_v[i, ir] = vv
+                        if mode == KV:
+                            h_p[i, ir] = max(K * (uu - d) + Cc * vv, 0.0)
+                    ir += 1
+                uu, vv, aa = _eval(P, tnew)
+                if mode == STUCK:
+                    uu = 0.0
+                    vv = 0.0
+                tau = tnew
+                t = t0 + tnew
+                u = uu
+                v = vv
+                if mode == KV:
+                    pmax = max(pmax, K * (u - d) + Cc * v)
+                if kev == 0:
+                    u = d
+                    on = t
+                    if math.isnan(closure):
+                        closure = t
+                    if kv:
+                        mode = KV
+                        newphase = True
+                elif kev == 1:
+                    u = d
+                    if not math.isnan(on):
+                        if nc < _MAXC:
+                            c_on[i, nc] = on
+                            c_off[i, nc] = t
+                        if nc == 0:
+                            first = t - on
+                        cdur += t - on
+                        nc += 1
+                        on = np.nan
+                elif kev == 2:
+                    if u > umax:
+                        umax = u
+                        tmax = t
+                    if early and mode == FREE and t >= pend - 1e-15:
+                        newphase = True
+                        hz = t
+                elif kev == 3:
+                    u = 0.0
+                    v = 0.0
+                    mode = STUCK
+                    newphase = True
+                elif kev == 4:
+                    u = 0.0
+                    v = 0.0
+                    mode = FREE
+                    newphase = True
+                elif kev == 5:
+                    mode = FREE
+                    newphase = True
+                    if u <= d:
+                        u = d
+                        if not math.isnan(on):
+                            if nc < _MAXC:
+                                c_on[i, nc] = on
+                                c_off[i, nc] = t
+                            if nc == 0:
+                                first = t - on
+                            cdur += t - on
+                            nc += 1
+                            on = np.nan
+                elif kev == 7:
+                    mode = KV
+                    newphase = True
+                if kev < 0 and tau >= tend:
+                    newphase = True
+            if status != 0:
+                break
+        # the end of the observation can be the maximum
+        if u > umax:
+            umax = u
+            tmax = t
+        if not math.isnan(on):
+            if nc < _MAXC:
+                c_on[i, nc] = on
+                c_off[i, nc] = t
+            if nc == 0:
+                first = t - on
+            cdur += t - on
+            nc += 1
+        o_f[i, 0] = closure
+        o_f[i, 1] = umax
+        o_f[i, 2] = tmax
+        o_f[i, 3] = cdur
+        o_f[i, 4] = first
+        o_f[i, 5] = pmax
+        o_f[i, 6] = hz if early else min(t, hz)
+        o_i[i, 0] = nc
+        o_i[i, 1] = status
+
+    @nb.njit(cache=True, parallel=True)
+    def _batch(m, k, c, d, F0, g, stop, edges, c0, c1, s, cc, w, horizon, early, K, Cc, kv,
+               u0, v0, t_eval, o_f, o_i, c_on, c_off, h_u, h_v, h_p, max_events):
+        n = m.shape[0]
+        for i in nb.prange(n):
+            _case(i, m[i], k[i], c[i], d[i], F0[i], g[i], stop[i], edges, c0, c1, s, cc, w,
+                  horizon, early, K[i], Cc[i], kv, u0[i], v0[i], t_eval, o_f, o_i, c_on, c_off,
+                  h_u, h_v, h_p, max_events)
+
+
+def run(inp) -> dict[str, np.ndarray]:
+    """Run a batch (an :class:`~gswitch.engine.core.EngineInput`) through the compiled kernel.
+
+    Returns the same dictionary as :func:`gswitch.engine.core.run`.
+    """
+    n = inp.mass.shape[0]
+    fo = inp.forcing
+    kv = inp.contact_kind is not None
+    K = np.ascontiguousarray(np.broadcast_to(inp.contact.get("stiffness", 0.0), (n,)), float)
+    Cc = np.ascontiguousarray(np.broadcast_to(inp.contact.get("damping", 0.0), (n,)), float)
+    u0 = np.zeros(n) if inp.u0 is None else np.ascontiguousarray(inp.u0, float)
+    v0 = np.zeros(n) if inp.v0 is None else np.ascontiguousarray(inp.v0, float)
+    t_eval = np.zeros((0, 0)) if inp.t_eval is None else np.ascontiguousarray(inp.t_eval, float)
+    shp = t_eval.shape if inp.t_eval is not None else (0, 0)
+    h_u = np.full(shp, np.nan)
+    h_v = np.full(shp, np.nan)
+    h_p = np.zeros(shp)
+    o_f = np.zeros((n, 7))
+    o_i = np.zeros((n, 2), np.int64)
+    c_on = np.full((n, _MAXC), np.nan)
+    c_off = np.full((n, _MAXC), np.nan)
+    c = np.ascontiguousarray
+
+    _batch(c(inp.mass, float), c(inp.stiffness, float), c(inp.damping, float), c(inp.gap, float),
+           c(inp.preload, float), c(inp.gain, float), c(inp.back_stop, np.bool_),
+           c(fo.edges), c(fo.c0), c(fo.c1), c(fo.s), c(fo.c), c(fo.w),
+           c(inp.horizon, float), bool(inp.early_stop), K, Cc, kv, u0, v0, t_eval, o_f, o_i,
+           c_on, c_off, h_u, h_v, h_p, int(inp.max_events))
+    nc = o_i[:, 0]
+    kmax = max(int(min(nc.max(), _MAXC)), 1)
+    out = dict(
+        closed=~np.isnan(o_f[:, 0]),
+        closure_time=o_f[:, 0],
+        max_displacement=o_f[:, 1],
+        time_of_max=o_f[:, 2],
+        contact_duration=o_f[:, 3],
+        first_contact_duration=o_f[:, 4],
+        bounces=np.maximum(nc - 1, 0),
+        n_contacts=np.minimum(nc, _MAXC),
+        peak_contact_force=o_f[:, 5],
+        contact_on=c_on[:, :kmax],
+        contact_off=c_off[:, :kmax],
+        status=o_i[:, 1],
+        horizon=o_f[:, 6],
+        steps=np.zeros(n, int),
+    )
+    if inp.t_eval is not None:
+        out.update(displacement=h_u, velocity=h_v, contact_force=h_p)
+    return out

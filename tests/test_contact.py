@@ -1,0 +1,121 @@
+"""Tests of gswitch.contact: each law's formula, the zero clamp, STEP, Adams defaults, errors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from gswitch.contact import (
+    ADAMS_DEFAULT_DAMPING,
+    ADAMS_DEFAULT_PENETRATION,
+    ADAMS_DEFAULT_STIFFNESS,
+    Flores,
+    HuntCrossley,
+    Impact,
+    KelvinVoigt,
+    LankaraniNikravesh,
+    get_law,
+    step,
+)
+from gswitch.errors import InputError
+
+# every hand-computed value below is exact in a few roundings
+RT = 1e-13
+
+
+def test_adams_step_values():
+    # STEP(x, 0, 0, 1, 1): 0 before, 0.5 at the middle, 1 after (Adams Solver help, STEP)
+    assert float(step(-1.0, 0.0, 0.0, 1.0, 1.0)) == 0.0
+    assert float(step(0.0, 0.0, 0.0, 1.0, 1.0)) == 0.0
+    assert float(step(0.5, 0.0, 0.0, 1.0, 1.0)) == 0.5
+    assert float(step(1.0, 0.0, 0.0, 1.0, 1.0)) == 1.0
+    assert float(step(2.0, 0.0, 0.0, 1.0, 1.0)) == 1.0
+    # D = 0.25: h0 + (h1-h0) D^2 (3 - 2D) = 2 + 8 * 0.0625 * 2.5 = 3.25
+    assert_allclose(step(1.5, 1.0, 2.0, 3.0, 10.0), 3.25, rtol=RT)
+
+
+def test_adams_default_stiffness_is_1e5_n_per_mm_2p2_in_si():
+    # 1e5 N/mm^2.2 = 1e5 * 1000^2.2 N/m^2.2 = 3.98e11 N/m^2.2 (Adams View help defaults)
+    assert_allclose(ADAMS_DEFAULT_STIFFNESS, 1e5 * 1e3**2.2, rtol=RT)
+    assert_allclose(ADAMS_DEFAULT_STIFFNESS, 3.981e11, rtol=1e-3)  # 4 significant digits
+    law = Impact()
+    assert law.stiffness == ADAMS_DEFAULT_STIFFNESS
+    assert law.exponent == 2.2
+    assert law.damping == ADAMS_DEFAULT_DAMPING == 1e4  # 10 N s/mm
+    assert law.penetration == ADAMS_DEFAULT_PENETRATION == 1e-4  # 0.1 mm
+
+
+def test_impact_formula_at_points():
+    law = Impact(stiffness=2.0, exponent=2.0, damping=4.0, penetration=1.0)
+    # delta = 0.5: K d^e = 0.5; STEP(0.5, 0, 0, 1, 4) = 2; force = 0.5 + 2 * 0.3
+    assert_allclose(law.force(0.5, 0.3), 1.1, rtol=RT)
+    # beyond the penetration depth the full damping acts: 2 * 4 + 4 * 1
+    assert_allclose(law.force(2.0, 1.0), 12.0, rtol=RT)
+    # zero damping at first touch: the force starts at 0 whatever the speed
+    assert law.force(0.0, 5.0) == 0.0
+
+
+def test_hunt_crossley_lankarani_flores_formulas_at_points():
+    K, n, e, vm = 1e9, 1.5, 0.8, 2.0
+    d, dd = 1e-6, 1.0
+    base = K * d**n  # 1.0 N
+    hc = HuntCrossley(K, e, n).force(d, dd, vm)
+    ln = LankaraniNikravesh(K, e, n).force(d, dd, vm)
+    fl = Flores(K, e, n).force(d, dd, vm)
+    assert_allclose(hc, base * (1 + 1.5 * (1 - e) * dd / vm), rtol=RT)  # 1.15
+    assert_allclose(ln, base * (1 + 0.75 * (1 - e * e) * dd / vm), rtol=RT)  # 1.135
+    assert_allclose(fl, base * (1 + 1.6 * (1 - e) / e * dd / vm), rtol=RT)  # 1.2
+    assert_allclose([hc, ln, fl], [1.15, 1.135, 1.2], rtol=1e-12)
+
+
+def test_kelvin_voigt_formula_at_points():
+    law = KelvinVoigt(stiffness=1e5, damping=0.01)
+    assert_allclose(law.force(1e-6, 2.0), 1e5 * 1e-6 + 0.01 * 2.0, rtol=RT)  # 0.12 N
+
+
+@pytest.mark.parametrize(
+    "law",
+    [Impact(), HuntCrossley(1e9, 0.5), LankaraniNikravesh(1e9, 0.5), Flores(1e9, 0.5),
+     KelvinVoigt(1e5, 0.05)],
+    ids=lambda x: type(x).__name__,
+)
+def test_every_law_is_zero_without_penetration_and_clamped_at_zero(law):
+    vm = np.full(3, 1.0)
+    # no penetration: no force, whatever the rate
+    assert np.all(law.force(np.array([-1e-3, 0.0, -1e-9]), np.array([5.0, -5.0, 1.0]), vm) == 0)
+    # fast separation at small penetration: the raw formula is negative, the law returns 0
+    f = law.force(np.array([1e-9]), np.array([-1e3]), np.array([1.0]))
+    assert np.all(f == 0.0)
+    # pressing in: strictly positive
+    assert np.all(law.force(np.array([1e-6]), np.array([0.1]), np.array([1.0])) > 0)
+
+
+def test_restitution_above_one_is_rejected():
+    with pytest.raises(InputError, match=r"HuntCrossley.restitution must be in \(0, 1\]"):
+        HuntCrossley(1e9, 1.2)
+    with pytest.raises(InputError, match="Flores.restitution"):
+        Flores(1e9, 1.01)
+
+
+def test_negative_stiffness_is_rejected():
+    with pytest.raises(InputError, match=r"KelvinVoigt.stiffness must be > 0"):
+        KelvinVoigt(-1.0)
+    with pytest.raises(InputError, match=r"Impact.stiffness must be > 0"):
+        Impact(stiffness=-3.0)
+    with pytest.raises(InputError, match=r"KelvinVoigt.damping must be >= 0"):
+        KelvinVoigt(1.0, -0.1)
+
+
+def test_get_law_names_and_unknown_name():
+    assert get_law("Hunt_Crossley") is HuntCrossley
+    assert get_law("impact") is Impact
+    assert get_law(" Kelvin-Voigt ") is KelvinVoigt
+    with pytest.raises(InputError, match="contact law 'spring' is unknown"):
+        get_law("spring")
+
+
+def test_replace_unknown_field_is_rejected():
+    with pytest.raises(InputError, match="KelvinVoigt has no field 'stifness'"):
+        KelvinVoigt(1.0).replace(stifness=2.0)
+    assert KelvinVoigt(1.0).replace(damping=2.0).damping == 2.0
