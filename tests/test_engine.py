@@ -14,8 +14,8 @@ from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from gswitch import G, Flores, HuntCrossley, Impact, KelvinVoigt, LankaraniNikravesh, Switch
-from gswitch.engine import core, reference
+from gswitch import Flores, G, HuntCrossley, Impact, KelvinVoigt, LankaraniNikravesh, Switch, engine
+from gswitch.engine import reference
 from gswitch.engine.linear import make_phase
 from gswitch.pulses import HalfSine, Haversine, Trapezoid
 from gswitch.simulate import prepare, simulate
@@ -49,9 +49,11 @@ def _pulses(rng, n):
                                                                      0.3 * width)]
 
 
-def _both(sw, pulse, duration):
+def _both(sw, pulse, duration, method="fast"):
+    """Run the batch with an engine (``fast``: compiled kernel where it applies; ``numpy``:
+    the vectorised engine) and with the reference path."""
     inp, _ = prepare(sw, pulse, duration)
-    fast = core.run(inp)
+    fast = engine.run(inp, method)
     inp, _ = prepare(sw, pulse, duration)
     ref = reference.run(inp)
     return fast, ref
@@ -79,13 +81,14 @@ def _agree(fast, ref, t_tol, u_tol):
 
 
 # ----------------------------------------------------------------------------- fast vs reference
+@pytest.mark.parametrize("method", ["fast", "numpy"])
 @pytest.mark.parametrize("law", ["none", "kv"])
-def test_fast_matches_reference_closed_form_laws(law):
+def test_fast_matches_reference_closed_form_laws(law, method):
     rng = np.random.default_rng(20250459 + (law == "kv"))
     n = 8
     sw = _pf1_like(rng, n, law)
     for pulse in _pulses(rng, n):
-        fast, ref = _both(sw, pulse, 2e-3)
+        fast, ref = _both(sw, pulse, 2e-3, method)
         # both paths are exact to ~1e-15 here (measured <= 3e-15 s, 1e-15 m); the judging
         # criterion of the engine is 1e-9 s on closure/separation times and 1e-9 m on dm
         d = _agree(fast, ref, t_tol=1e-9, u_tol=1e-9)
@@ -113,16 +116,28 @@ def test_fast_matches_reference_nonlinear_laws(law):
         assert_allclose(pf, pr, rtol=2e-3)
 
 
-@pytest.mark.xfail(strict=True, reason="core misses re-contacts after a first KV/Impact contact "
-                   "when duration=None (see report: KV re-contact taken by event 7 below the gap "
-                   "without contact_on; Impact re-closure missed after NL separation)")
-@pytest.mark.parametrize("contact", [KelvinVoigt(1e5, 0.01), Impact()], ids=["kv", "impact"])
-def test_fast_matches_reference_whole_response_bounces(contact):
+_MISS = pytest.mark.xfail(
+    strict=True,
+    reason="numpy engine (core.py) misses re-contacts after a first contact with duration=None: "
+    "KV re-contact is taken by event 7 below the gap without contact_on; Impact re-closure after "
+    "an NL separation at u = d is not detected (the case stops at a FREE crest above the gap)",
+)
+
+
+@pytest.mark.parametrize(
+    "contact, method",
+    [(KelvinVoigt(1e5, 0.01), "fast"),
+     pytest.param(KelvinVoigt(1e5, 0.01), "numpy", marks=_MISS),
+     pytest.param(Impact(), "fast", marks=_MISS)],
+    ids=["kv-fast", "kv-numpy", "impact-fast"],
+)
+def test_fast_matches_reference_whole_response_bounces(contact, method):
     sw = Switch(**PF1, contact=contact)
-    fast, ref = _both(sw, HalfSine(300 * G, 500e-6), None)
+    fast, ref = _both(sw, HalfSine(300 * G, 500e-6), None, method)
     # the reference sees 3 (KV) / 2 (Impact) contacts before the horizon 15.35 ms
     assert ref["n_contacts"][0] >= 2
     _agree(fast, ref, t_tol=1e-9, u_tol=1e-9)
+    assert_allclose(fast["horizon"], ref["horizon"], rtol=1e-12)  # same early-stop rule
 
 
 # ----------------------------------------------------------------------------- preload
@@ -166,11 +181,11 @@ def test_preload_release_time_is_asin_threshold_over_peak():
     sol = solve_ivp(rhs, (t_rel, width), [0.0, 0.0], method="DOP853", rtol=1e-13, atol=1e-30,
                     events=hit)
     t_close = float(sol.t_events[0][0])
-    for method in ("fast", "reference"):
+    for method in ("fast", "numpy", "reference"):
         r = simulate(sw.replace(gap=gap), HalfSine(peak, width), 2e-3, method=method)
         assert r.closed
-        # 1e-12 s: relative 1e-8 of the 1e-4 s release time (root-finding at 1e-16 relative,
-        # the cubic start u ~ (t - t_r)^3 amplifies roundoff in u to ~1e-13 s)
+        # 1e-12 s: relative 4e-9 of the 2.4e-4 s release time (measured 4e-15 s fast, 7e-14 s
+        # reference: the cubic start u ~ (t - t_r)^3 amplifies roundoff in u)
         assert abs(r.closure_time - t_close) < 1e-12
 
 

@@ -304,6 +304,7 @@ if HAVE_NUMBA:
             t0 = t
             tend = max(min(seg_end, hz) - t, 0.0)
             if early and mode == STUCK and t >= pend:
+                hz = t
                 break
             if t >= hz:
                 break
@@ -419,6 +420,9 @@ if HAVE_NUMBA:
                     newphase = True
                 if kev < 0 and tau >= tend:
                     newphase = True
+                    t = t0 + tend if tend > 0.0 else t
+                    if seg_end <= hz and abs(t - seg_end) <= 1e-12 * max(seg_end, 1e-300):
+                        t = seg_end  # land exactly on the piece boundary
             if status != 0:
                 break
         # the end of the observation can be the maximum

@@ -1,0 +1,658 @@
+"""Closure thresholds: critical peak, critical width, critical curves, critical overload, maps.
+
+The critical peak ``a_c(t0)`` of a pulse of width ``t0`` is the lowest peak acceleration that
+closes the switch (``u`` reaches the gap ``d`` within the observation); the critical curve is
+``a_c`` over a range of widths, and the critical overload of a design is the lowest closing
+peak over that range (Cui et al., Micromachines 2025, 16, 459, Section 4.2 and Figure 10: 250 /
+300 / 350 g for K = 48 / 68 / 88 N/m on a 200-400 g x 100-1000 us grid).
+
+Two facts make the searches cheap and exact:
+
+- Closure is decided before the first contact: until ``u`` first reaches ``d`` the electrode
+  force is zero, so the contact law cannot change the verdict (nor the observation horizon of
+  a case that stays open). Every search here therefore runs the contact-free model (same mass,
+  spring, damping, preload, back stop and gain). There the maximum displacement ``dm`` is a
+  continuous function of the pulse, and ``dm - d`` changes sign exactly at the threshold, so it
+  can drive a regula-falsi (Illinois) search, with a bisection fallback.
+- Without preload and back stop the model is linear with zero initial state, so ``u`` is
+  proportional to the peak: ``a_c = a_1 d / dm(a_1)`` from one simulation at ``a_1 = 1 m/s^2``.
+  :func:`critical_peak` returns this exact value (``method="auto"``).
+
+All cases advance together: every iteration of a search is ONE batch call of
+:func:`gswitch.simulate.simulate` on the arrays of current trial values.
+
+Source: gswitch DESIGN.md section 4 ("thresholds: critical peak for a width (and critical width
+for a peak) by bracketing root-finding on the closure verdict, to a stated tolerance"); the
+Illinois method: M. Dowell, P. Jarratt, "A modified regula falsi method for computing the root
+of an equation", BIT 11 (1971) 168, doi:10.1007/BF01934364.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import fields
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from .errors import InputError, check_array
+from .pulses import HalfSine, Pulse, get_shape
+from .simulate import simulate
+from .sweep import sweep
+from .switch import Switch
+
+__all__ = [
+    "critical_peak",
+    "critical_width",
+    "critical_curve",
+    "critical_overload",
+    "phase_map",
+    "DEFAULT_PEAK_BOUNDS",
+    "DEFAULT_WIDTH_BOUNDS",
+]
+
+#: Default search range of :func:`critical_peak` [m/s^2] (0 to about 1 million g).
+DEFAULT_PEAK_BOUNDS = (0.0, 1.0e7)
+#: Default search range of :func:`critical_width` [s].
+DEFAULT_WIDTH_BOUNDS = (1.0e-6, 1.0e-1)
+#: Peak of the probe simulation of the linear shortcut [m/s^2].
+_UNIT_PEAK = 1.0
+#: Cap on the iterations of a bracketing search (bisection halves 1e7 to 1e-9 in ~55).
+_MAX_ITER = 200
+#: Golden-section ratio (bounded minimisation of the critical peak over the width).
+_GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
+
+
+# ---------------------------------------------------------------------------------- the batch
+def _shape_spec(shape, pulse_kwargs) -> tuple[type[Pulse], dict[str, Any]]:
+    """Pulse class and fixed fields (a class, a shape name or an instance)."""
+    kw = dict(pulse_kwargs or {})
+    if isinstance(shape, str):
+        shape = get_shape(shape)
+    if isinstance(shape, Pulse):
+        base = {k: v for k, v in shape.numeric().items() if k not in ("peak", "width")}
+        kw = {**base, **kw}
+        shape = type(shape)
+    if not (isinstance(shape, type) and issubclass(shape, Pulse)):
+        raise InputError(f"shape must be a pulse class (HalfSine, ...) or name; got {shape!r}")
+    if "width" not in shape._units:
+        raise InputError(
+            f"shape {shape.__name__} has no width field; thresholds need a shape with peak and "
+            "width (HalfSine, Haversine, Rectangular, Triangle, sawtooth, Trapezoid)"
+        )
+    known = [f.name for f in fields(shape) if f.init]
+    bad = sorted(set(kw) - set(known)) or sorted({"peak", "width"} & set(kw))
+    if bad:
+        raise InputError(
+            f"pulse_kwargs: {bad[0]!r} is not a fixed field of {shape.__name__}; allowed: "
+            f"{[k for k in known if k not in ('peak', 'width')]}"
+        )
+    return shape, kw
+
+
+class _Batch:
+    """Flattened cases of a threshold search (contact-free model, back stop fixed)."""
+
+    def __init__(self, switch, shape, duration, pulse_kwargs, extra_shapes=()):
+        if not isinstance(switch, Switch):
+            raise InputError(f"switch must be a gswitch.Switch; got {type(switch).__name__}")
+        for k, v in switch.numeric().items():
+            if hasattr(v, "sample"):
+                raise InputError(
+                    f"Switch.{k} is a distribution; use gswitch.fire_probability for tolerances"
+                )
+        self.cls, kw = _shape_spec(shape, pulse_kwargs)
+        shapes = [switch.shape, *extra_shapes, *(np.shape(v) for v in kw.values())]
+        if duration is not None:
+            duration = check_array("duration", duration, unit="s", positive=True)
+            shapes.append(np.shape(duration))
+        try:
+            self.shape = np.broadcast_shapes(*shapes)
+        except ValueError:
+            raise InputError(
+                f"switch fields (shape {switch.shape}) and the other arguments (shapes "
+                f"{shapes[1:]}) do not broadcast"
+            ) from None
+        self.n = math.prod(self.shape)
+        base = switch.replace(contact=None, back_stop=switch.has_back_stop)
+        self.fields = {k: self.flat(v) for k, v in base.numeric().items()}
+        self.switch = base
+        self.kw = {k: self.flat(v) for k, v in kw.items()}
+        self.duration = None if duration is None else self.flat(duration)
+        self.gap = self.fields["gap"]
+        self.linear = (not base.has_back_stop) and not np.any(self.fields["preload"] > 0)
+        self.threshold = self.fields["preload"] / (self.fields["gain"] * self.fields["mass"])
+
+    def flat(self, value) -> np.ndarray:
+        return np.broadcast_to(np.asarray(value, dtype=float), self.shape).ravel().copy()
+
+    def out(self, value: np.ndarray):
+        value = np.asarray(value, dtype=float).reshape(self.shape)
+        return float(value) if value.ndim == 0 else value
+
+    def run(self, idx: np.ndarray, peak, width, **switch_changes):
+        """Closure verdict and ``dm - d`` [m] of cases ``idx`` at the given peaks and widths."""
+        k = idx.size
+        changes = {f: v[idx] for f, v in self.fields.items()}
+        changes.update(switch_changes)
+        sw = self.switch.replace(**changes)
+        pulse = self.cls(
+            peak=np.broadcast_to(np.asarray(peak, dtype=float), (k,)).copy(),
+            width=np.broadcast_to(np.asarray(width, dtype=float), (k,)).copy(),
+            **{f: v[idx] for f, v in self.kw.items()},
+        )
+        dur = None if self.duration is None else self.duration[idx]
+        r = simulate(sw, pulse, dur, record=False)
+        closed = np.asarray(r.closed, dtype=bool).reshape(k)
+        f = np.asarray(r.max_displacement, dtype=float).reshape(k) - self.gap[idx]
+        return closed, f
+
+
+# ---------------------------------------------------------------------------------- the solver
+def _bracket_solve(
+    evaluate: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]],
+    lo: np.ndarray,
+    hi: np.ndarray,
+    flo: np.ndarray,
+    fhi: np.ndarray,
+    active: np.ndarray,
+    rtol: float,
+    illinois: bool = True,
+) -> np.ndarray:
+    """Shrink brackets ``[lo, hi]`` (``lo`` open, ``hi`` closed) until ``hi - lo <= rtol hi``.
+
+    Each iteration evaluates one trial point per unconverged case, all in ONE ``evaluate``
+    call. The trial is the Illinois (modified regula falsi) point of ``f = dm - d`` when the
+    end values are consistent with the verdicts, kept at least ``rtol hi / 4`` inside the
+    bracket; else, or when two successive steps failed to halve the bracket, the midpoint.
+    Returns ``hi`` (a closing value).
+    """
+    lo, hi, flo, fhi = lo.copy(), hi.copy(), flo.copy(), fhi.copy()
+    active = active & ((hi - lo) > rtol * hi)
+    last = np.zeros(lo.size, dtype=np.int8)  # +1: hi was replaced last, -1: lo was
+    checkpoint = hi - lo
+    stall = np.zeros(lo.size, dtype=np.int8)
+    for _ in range(_MAX_ITER):
+        idx = np.flatnonzero(active)
+        if idx.size == 0:
+            break
+        a, b, fa, fb = lo[idx], hi[idx], flo[idx], fhi[idx]
+        x = 0.5 * (a + b)
+        if illinois:
+            ok = np.isfinite(fa) & np.isfinite(fb) & (fa < 0) & (fb >= 0) & (stall[idx] < 2)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                xs = b - fb * (b - a) / (fb - fa)
+            margin = 0.25 * rtol * b
+            xs = np.clip(xs, a + margin, b - margin)
+            x = np.where(ok & np.isfinite(xs), xs, x)
+        closed, f = evaluate(idx, x)
+        up = idx[closed]  # the trial closes: new hi
+        dn = idx[~closed]  # stays open: new lo
+        hi[up], fhi[up] = x[closed], f[closed]
+        lo[dn], flo[dn] = x[~closed], f[~closed]
+        # Illinois: the end kept twice in a row has its value halved.
+        flo[up[last[up] == 1]] *= 0.5
+        fhi[dn[last[dn] == -1]] *= 0.5
+        last[up], last[dn] = 1, -1
+        width = hi[idx] - lo[idx]
+        halved = width <= 0.5 * checkpoint[idx]
+        checkpoint[idx] = np.where(halved | (stall[idx] >= 2), width, checkpoint[idx])
+        stall[idx] = np.where(halved | (stall[idx] >= 2), 0, stall[idx] + 1)
+        active[idx] = width > rtol * hi[idx]
+    return hi
+
+
+def _check_rtol(rtol) -> float:
+    if isinstance(rtol, bool) or not isinstance(rtol, int | float | np.floating | np.integer):
+        raise InputError(f"rtol must be a number in (0, 0.5); got {rtol!r}")
+    rtol = float(rtol)
+    if not (0.0 < rtol < 0.5):
+        raise InputError(f"rtol must be in (0, 0.5); got {rtol!r}")
+    return rtol
+
+
+def _check_bounds(name: str, bounds, default, unit: str, positive: bool) -> tuple[float, float]:
+    if bounds is None:
+        return default
+    try:
+        lo, hi = (float(b) for b in bounds)
+    except (TypeError, ValueError):
+        raise InputError(f"{name} must be a pair (low, high) [{unit}]; got {bounds!r}") from None
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        raise InputError(f"{name} must be finite [{unit}]; got {bounds!r}")
+    if positive and lo <= 0:
+        raise InputError(f"{name} low end must be > 0 [{unit}]; got {bounds!r}")
+    if lo < 0:
+        raise InputError(f"{name} low end must be >= 0 [{unit}]; got {bounds!r}")
+    if not lo < hi:
+        raise InputError(f"{name} must be ordered, low < high [{unit}]; got {bounds!r}")
+    return lo, hi
+
+
+# ---------------------------------------------------------------------------------- peak
+def critical_peak(
+    switch: Switch,
+    width,
+    shape: type[Pulse] | str = HalfSine,
+    duration=None,
+    *,
+    rtol: float = 1e-4,
+    bounds: tuple[float, float] | None = None,
+    pulse_kwargs: Mapping[str, Any] | None = None,
+    method: str = "auto",
+) -> float | np.ndarray:
+    """Lowest peak acceleration that closes the switch, for each pulse width.
+
+    Parameters
+    ----------
+    switch : Switch
+        The switch; array fields broadcast with ``width``. Its contact law is not used (closure
+        happens before the first contact, so the law cannot change the verdict).
+    width : float or array_like
+        Pulse width(s) ``t0`` [s].
+    shape : pulse class or name
+        Pulse shape (default half-sine); a pulse instance gives its other fields (``start``,
+        ``rise``, ...).
+    duration : float or array_like, optional
+        Observation window [s]; None: the whole response.
+    rtol : float
+        Relative tolerance: the returned peak ``hi`` closes and ``hi (1 - rtol)`` does not.
+    bounds : (float, float), optional
+        Search range [m/s^2], ordered; default ``(0, 1e7)``.
+    pulse_kwargs : mapping, optional
+        Fixed pulse fields (``start``, ``rise``, ``fall``), scalars or arrays that broadcast.
+    method : {"auto", "bracket"}
+        ``auto``: the exact linear value when the model is linear (no preload, no back stop),
+        else the bracketing search; ``bracket``: always the search (for checks).
+
+    Returns
+    -------
+    float or ndarray
+        Critical peak [m/s^2] of the broadcast shape; NaN where no peak within ``bounds``
+        closes; ``bounds[0]`` where it already closes.
+
+    Notes
+    -----
+    Linear model: with zero initial state the response is proportional to the peak, so
+
+    .. math:: a_c = a_1 \\frac{d}{d_m(a_1)}
+
+    from one simulation at ``a_1 = 1 m/s^2`` (exact up to the engine's accuracy). Otherwise a
+    batch bracketing search on the closure verdict: the upper end starts at
+    ``F0/(gamma m) + a_1 d / d_m^{lin}(a_1)`` (the release threshold plus the linear critical
+    peak) and grows until it closes; then Illinois steps on ``dm - d`` (bisection fallback)
+    until ``hi - lo <= rtol hi``. Assumes closure is monotone in the peak (true for the
+    single-sign pulses here); with a non-monotone verdict the transition found is not
+    necessarily the lowest.
+
+    Examples
+    --------
+    >>> import gswitch
+    >>> sw = gswitch.Switch(mass=0.067e-3, stiffness=48.0, gap=0.53e-3)
+    >>> round(critical_peak(sw, 1e-3, duration=2e-3) / gswitch.G, 1)
+    65.3
+    """
+    rtol = _check_rtol(rtol)
+    b0, b1 = _check_bounds("bounds", bounds, DEFAULT_PEAK_BOUNDS, "m/s^2", positive=False)
+    if method not in ("auto", "bracket"):
+        raise InputError(f"method must be 'auto' or 'bracket'; got {method!r}")
+    width = check_array("width", width, unit="s", positive=True)
+    batch = _Batch(switch, shape, duration, pulse_kwargs, extra_shapes=[np.shape(width)])
+    w = batch.flat(width)
+    n = batch.n
+    everyone = np.arange(n)
+
+    # Probe: the linear model (no preload, no stop) at a unit peak.
+    _, f1 = batch.run(everyone, _UNIT_PEAK, w, preload=np.zeros(n), back_stop=False)
+    dm1 = f1 + batch.gap
+    with np.errstate(divide="ignore", invalid="ignore"):
+        c_lin = np.where(dm1 > 0, _UNIT_PEAK * batch.gap / dm1, np.inf)
+    if batch.linear and method == "auto":
+        result = np.where(c_lin > b1, np.nan, np.maximum(c_lin, b0))
+        return batch.out(result)
+
+    result = np.full(n, np.nan)
+    lo = np.full(n, b0)
+    flo = -batch.gap.copy()  # nothing moves at peak 0
+    todo = np.ones(n, dtype=bool)
+    if b0 > 0:
+        closed, f = batch.run(everyone, b0, w)
+        result[closed] = b0
+        todo &= ~closed
+        flo = f
+    guess = (batch.threshold + np.where(np.isfinite(c_lin), c_lin, b1)) * 1.05
+    hi = np.clip(guess, np.nextafter(lo, np.inf), b1)
+    fhi = np.full(n, np.nan)
+    expanding = todo.copy()
+    while expanding.any():  # grow the upper end (one simulate call per round)
+        idx = np.flatnonzero(expanding)
+        closed, f = batch.run(idx, hi[idx], w[idx])
+        fhi[idx[closed]] = f[closed]
+        opened = idx[~closed]
+        fo = f[~closed]
+        at_top = hi[opened] >= b1
+        todo[opened[at_top]] = False  # nothing in bounds closes: NaN
+        grow = opened[~at_top]
+        fg = fo[~at_top]
+        lo[grow], flo[grow] = hi[grow], fg
+        dm = fg + batch.gap[grow]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            factor = np.where(dm > 0, np.clip(1.5 * batch.gap[grow] / dm, 2.0, 100.0), 10.0)
+        hi[grow] = np.minimum(hi[grow] * factor, b1)
+        expanding[:] = False
+        expanding[grow] = True
+
+    def evaluate(idx, x):
+        return batch.run(idx, x, w[idx])
+
+    found = _bracket_solve(evaluate, lo, hi, flo, fhi, todo.copy(), rtol)
+    result[todo] = found[todo]
+    return batch.out(result)
+
+
+# ---------------------------------------------------------------------------------- width
+def critical_width(
+    switch: Switch,
+    peak,
+    shape: type[Pulse] | str = HalfSine,
+    duration=None,
+    *,
+    rtol: float = 1e-4,
+    bounds: tuple[float, float] = DEFAULT_WIDTH_BOUNDS,
+    n_scan: int = 64,
+    pulse_kwargs: Mapping[str, Any] | None = None,
+) -> float | np.ndarray:
+    """Shortest pulse width that closes the switch at a given peak.
+
+    Parameters
+    ----------
+    switch : Switch
+        The switch; array fields broadcast with ``peak`` (contact law unused, as in
+        :func:`critical_peak`).
+    peak : float or array_like
+        Peak acceleration(s) [m/s^2].
+    shape : pulse class or name
+        Pulse shape (default half-sine).
+    duration : float or array_like, optional
+        Observation window [s]; None: the whole response.
+    rtol : float
+        Relative tolerance of the width: ``hi - lo <= rtol hi``.
+    bounds : (float, float)
+        Search range [s], ``0 < low < high``; default ``(1e-6, 1e-1)``.
+    n_scan : int
+        Number of log-spaced widths of the coarse scan (>= 2).
+    pulse_kwargs : mapping, optional
+        Fixed pulse fields.
+
+    Returns
+    -------
+    float or ndarray
+        Critical width [s] of the broadcast shape; NaN where no width within ``bounds``
+        closes; ``bounds[0]`` where the shortest width already closes.
+
+    Notes
+    -----
+    Closure is not always monotone in the width: with a finite window a long pulse may be cut
+    off before the mass arrives, and for pulses shorter than the natural period the response
+    rises with the width only up to a point. The search therefore scans ``n_scan`` log-spaced
+    widths over ``bounds`` (ONE simulate batch), takes the first open-to-closed transition
+    and refines it by bracketing (Illinois on ``dm - d``, bisection fallback): the result is
+    the smallest closing width found by that scan. A closing window narrower than the scan
+    spacing (a ratio ``(high/low)^(1/(n_scan-1))``) can be missed.
+    """
+    rtol = _check_rtol(rtol)
+    b0, b1 = _check_bounds("bounds", bounds, DEFAULT_WIDTH_BOUNDS, "s", positive=True)
+    if isinstance(n_scan, bool) or not isinstance(n_scan, int | np.integer) or n_scan < 2:
+        raise InputError(f"n_scan must be an integer >= 2; got {n_scan!r}")
+    peak = check_array("peak", peak, unit="m/s^2")
+    batch = _Batch(switch, shape, duration, pulse_kwargs, extra_shapes=[np.shape(peak)])
+    p = batch.flat(peak)
+    n = batch.n
+    grid = np.geomspace(b0, b1, int(n_scan))
+    rep = np.repeat(np.arange(n), n_scan)
+    closed, f = batch.run(rep, p[rep], np.tile(grid, n))
+    closed = closed.reshape(n, n_scan)
+    f = f.reshape(n, n_scan)
+    anyc = closed.any(axis=1)
+    first = np.argmax(closed, axis=1)
+    result = np.full(n, np.nan)
+    at_low = anyc & (first == 0)
+    result[at_low] = b0
+    todo = anyc & (first > 0)
+    j = np.maximum(first, 1)
+    rows = np.arange(n)
+    lo, hi = grid[j - 1], grid[j]
+    flo, fhi = f[rows, j - 1], f[rows, j]
+
+    def evaluate(idx, x):
+        return batch.run(idx, p[idx], x)
+
+    found = _bracket_solve(evaluate, lo, hi, flo, fhi, todo.copy(), rtol)
+    result[todo] = found[todo]
+    return batch.out(result)
+
+
+# ---------------------------------------------------------------------------------- curves
+def _widths(widths) -> np.ndarray:
+    w = np.atleast_1d(check_array("widths", widths, unit="s", positive=True))
+    if w.ndim != 1:
+        raise InputError(f"widths must be a 1-D sequence [s]; got shape {w.shape}")
+    return w
+
+
+def critical_curve(
+    switch: Switch,
+    widths: Sequence[float],
+    shape: type[Pulse] | str = HalfSine,
+    duration=None,
+    **kw: Any,
+) -> xr.DataArray:
+    """Critical peak over a range of pulse widths (Cui 2025, Figure 10d), one batch search.
+
+    Parameters
+    ----------
+    switch : Switch
+        One switch (scalar fields; for several designs call :func:`critical_peak` with
+        broadcasting arrays).
+    widths : 1-D sequence of float
+        Pulse widths [s].
+    shape : pulse class or name
+        Pulse shape (default half-sine).
+    duration : float, optional
+        Observation window [s]; None: the whole response.
+    **kw
+        ``rtol``, ``bounds``, ``pulse_kwargs``, ``method`` of :func:`critical_peak`.
+
+    Returns
+    -------
+    xarray.DataArray
+        Named ``critical_peak``, dim ``width`` (coord [s]), values [m/s^2] (``units`` attr),
+        NaN where nothing in bounds closes.
+    """
+    if isinstance(switch, Switch) and switch.shape != ():
+        raise InputError(
+            f"critical_curve takes one switch (scalar fields); got fields of shape "
+            f"{switch.shape}: call critical_peak(switch, widths) with broadcasting arrays"
+        )
+    w = _widths(widths)
+    values = critical_peak(switch, w, shape, duration, **kw)
+    kind = _shape_spec(shape, kw.get("pulse_kwargs"))[0].kind
+    return xr.DataArray(
+        np.atleast_1d(values),
+        dims=("width",),
+        coords={"width": ("width", w, {"units": "s", "long_name": "pulse width"})},
+        name="critical_peak",
+        attrs={
+            "units": "m/s^2",
+            "long_name": "lowest closing peak acceleration",
+            "shape": kind,
+            "duration": "whole response" if duration is None else float(duration),
+            "rtol": float(kw.get("rtol", 1e-4)),
+        },
+    )
+
+
+def _expand(switch: Switch, axes: int) -> Switch:
+    """The switch with ``axes`` trailing length-1 axes on every numeric field."""
+    changes = {}
+    for k, v in switch.numeric().items():
+        arr = np.asarray(v, dtype=float)[(..., *([None] * axes))]
+        changes[f"contact_{k[8:]}" if k.startswith("contact.") else k] = arr
+    return switch.replace(back_stop=switch.has_back_stop, **changes)
+
+
+def _pad(value, axes: int):
+    return None if value is None else np.asarray(value, dtype=float)[(..., *([None] * axes))]
+
+
+def critical_overload(
+    switch: Switch,
+    widths: Sequence[float],
+    peaks: Sequence[float] | None = None,
+    shape: type[Pulse] | str = HalfSine,
+    duration=None,
+    *,
+    rtol: float = 1e-4,
+    bounds: tuple[float, float] | None = None,
+    pulse_kwargs: Mapping[str, Any] | None = None,
+) -> float | np.ndarray:
+    """Lowest closing peak over a range of pulse widths: the critical overload of a design.
+
+    Parameters
+    ----------
+    switch : Switch
+        The switch; array fields give one result per design (contact law unused, as in
+        :func:`critical_peak`).
+    widths : 1-D sequence of float
+        Pulse widths [s] (the paper: 100-1000 us, step 100).
+    peaks : 1-D sequence of float, optional
+        Peak grid [m/s^2] (the paper: 200-400 g, step 50). Given: the lowest grid peak that
+        closes for any grid width (the paper's definition; ONE simulate batch). None: the
+        continuous value.
+    shape : pulse class or name
+        Pulse shape (default half-sine).
+    duration : float or array_like, optional
+        Observation window [s]; None: the whole response.
+    rtol : float
+        Relative tolerance of the critical peaks (continuous case).
+    bounds : (float, float), optional
+        Peak search range [m/s^2] of the continuous case (see :func:`critical_peak`).
+    pulse_kwargs : mapping, optional
+        Fixed pulse fields (scalars or arrays broadcasting with the switch).
+
+    Returns
+    -------
+    float or ndarray
+        Critical overload [m/s^2], of the broadcast shape of the switch, ``duration`` and
+        ``pulse_kwargs``; NaN when nothing closes.
+
+    Notes
+    -----
+    Continuous case:
+
+    .. math:: a^* = \\min_{t_{min} \\le t_0 \\le t_{max}} a_c(t_0)
+
+    :func:`critical_peak` on the width grid (one batch search for all designs and widths),
+    then a bounded golden-section minimisation in width between the grid neighbours of the
+    best grid width (all designs together, one batch search per step, down to 1e-3 of that
+    interval); the result is the lowest critical peak evaluated.
+    """
+    w = _widths(widths)
+    if not isinstance(switch, Switch):
+        raise InputError(f"switch must be a gswitch.Switch; got {type(switch).__name__}")
+    pulse_kwargs = dict(pulse_kwargs or {})
+    if peaks is not None:
+        a = np.sort(np.atleast_1d(check_array("peaks", peaks, unit="m/s^2")))
+        if a.ndim != 1:
+            raise InputError(f"peaks must be a 1-D sequence [m/s^2]; got shape {a.shape}")
+        batch = _Batch(_expand(switch, 2), shape, _pad(duration, 2),
+                       {k: _pad(v, 2) for k, v in pulse_kwargs.items()},
+                       extra_shapes=[(a.size, w.size)])
+        closed, _ = batch.run(np.arange(batch.n), batch.flat(a[:, None]), batch.flat(w[None, :]))
+        closed = closed.reshape(batch.shape).any(axis=-1)  # (..., peaks)
+        value = np.where(closed.any(axis=-1), a[np.argmax(closed, axis=-1)], np.nan)
+        return float(value) if value.ndim == 0 else value
+
+    kw = dict(rtol=rtol, bounds=bounds)
+    c = np.asarray(
+        critical_peak(_expand(switch, 1), w, shape, _pad(duration, 1),
+                      pulse_kwargs={k: _pad(v, 1) for k, v in pulse_kwargs.items()}, **kw),
+        dtype=float,
+    )
+    out_shape = c.shape[:-1]
+    c = np.where(np.isnan(c), np.inf, c).reshape(-1, w.size)
+    cases = c.shape[0]
+    j = np.argmin(c, axis=1)
+    best = c[np.arange(cases), j]
+    if w.size > 1:
+        ws = np.sort(w)
+        rank = np.searchsorted(ws, w[j])
+        a_ = ws[np.maximum(rank - 1, 0)]
+        b_ = ws[np.minimum(rank + 1, w.size - 1)]
+
+        def cp(x):
+            v = critical_peak(switch, x.reshape(out_shape), shape, duration,
+                              pulse_kwargs=pulse_kwargs, **kw)
+            v = np.asarray(v, dtype=float).reshape(cases)
+            return np.where(np.isnan(v), np.inf, v)
+
+        x1 = b_ - _GOLDEN * (b_ - a_)
+        x2 = a_ + _GOLDEN * (b_ - a_)
+        f1, f2 = cp(x1), cp(x2)
+        best = np.minimum(best, np.minimum(f1, f2))
+        tol = 1e-3 * (b_ - a_)
+        while np.any(b_ - a_ > tol):  # golden section: the bracket shrinks by 0.618 per step
+            left = f1 < f2  # the minimum lies in [a, x2]
+            b_ = np.where(left, x2, b_)
+            a_ = np.where(left, a_, x1)
+            x1, x2 = (np.where(left, b_ - _GOLDEN * (b_ - a_), x2),
+                      np.where(left, x1, a_ + _GOLDEN * (b_ - a_)))
+            fnew = cp(np.where(left, x1, x2))
+            f1, f2 = np.where(left, fnew, f2), np.where(left, f1, fnew)
+            best = np.minimum(best, fnew)
+    best = np.where(np.isinf(best), np.nan, best).reshape(out_shape)
+    return float(best) if best.ndim == 0 else best
+
+
+# ---------------------------------------------------------------------------------- maps
+def phase_map(
+    switch: Switch,
+    peaks: Sequence[float],
+    widths: Sequence[float],
+    shape: type[Pulse] | Pulse | str = HalfSine,
+    duration: float | None = None,
+    **sweep_kw: Any,
+) -> xr.DataArray:
+    """Closed / open map over a (peak, width) grid (Cui 2025, Figure 10a-c), via :func:`sweep`.
+
+    Parameters
+    ----------
+    switch : Switch
+        The switch (scalar fields). The verdict is computed on its contact-free model
+        (identical: closure precedes the first contact), which is much faster with stiff laws.
+    peaks : 1-D sequence of float
+        Peak accelerations [m/s^2].
+    widths : 1-D sequence of float
+        Pulse widths [s].
+    shape : pulse class, instance or name
+        Pulse shape (default half-sine).
+    duration : float, optional
+        Observation window [s]; None: the whole response.
+    **sweep_kw
+        Passed to :func:`gswitch.sweep.sweep` (``chunk_size``, ``store``, ``pulse_kwargs``, ...).
+
+    Returns
+    -------
+    xarray.DataArray
+        Bool, named ``closed``, dims ``(peak, width)`` with coords [m/s^2] and [s].
+    """
+    if not isinstance(switch, Switch):
+        raise InputError(f"switch must be a gswitch.Switch; got {type(switch).__name__}")
+    verdict_switch = switch.replace(contact=None)
+    ds = sweep(verdict_switch, shape, duration, peak=peaks, width=widths, **sweep_kw)
+    da = ds["closed"]
+    da.attrs = {**da.attrs, **{k: v for k, v in ds.attrs.items() if k != "contact_kind"}}
+    da.attrs["contact_kind"] = switch.contact.name if switch.contact is not None else "none"
+    return da

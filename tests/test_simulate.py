@@ -1,0 +1,85 @@
+"""Tests of gswitch.simulate: broadcasting batches, recorded histories and input errors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from gswitch import G, KelvinVoigt, Switch
+from gswitch.errors import InputError
+from gswitch.pulses import HalfSine
+from gswitch.simulate import Response, simulate
+
+PF1 = dict(mass=0.067e-3, stiffness=48.0, gap=0.53e-3)  # Cui et al. (2025), as published
+SCALARS = ("closed", "closure_time", "max_displacement", "time_of_max", "contact_duration",
+           "first_contact_duration", "bounces", "peak_contact_force", "status", "horizon")
+
+
+def test_broadcast_batch_equals_per_case_loop_exactly():
+    k = np.array([48.0, 68.0, 88.0])[:, None, None]
+    peak = np.linspace(200.0, 400.0, 5)[None, :, None] * G
+    width = np.linspace(100e-6, 1000e-6, 10)[None, None, :]
+    sw = Switch(mass=PF1["mass"], stiffness=k, gap=PF1["gap"], damping_ratio=0.05,
+                contact=KelvinVoigt(1e5, 0.01))
+    r = simulate(sw, HalfSine(peak, width), 2e-3)
+    assert r.closed.shape == (3, 5, 10)
+    assert r.displacement is None  # no histories for a batch unless asked
+    for i, j, q in np.ndindex(3, 5, 10):
+        one = simulate(sw.replace(stiffness=float(k[i, 0, 0])),
+                       HalfSine(float(peak[0, j, 0]), float(width[0, 0, q])), 2e-3, record=False)
+        for name in SCALARS:
+            a, b = getattr(r, name)[i, j, q], getattr(one, name)
+            # exactly: every case runs the same arithmetic alone or in a batch
+            assert a == b or (np.isnan(a) and np.isnan(b)), (name, i, j, q)
+        assert np.array_equal(r.contacts[i, j, q], one.contacts)
+    assert r.closed.any() and not r.closed.all()  # the grid straddles the threshold
+
+
+def test_single_case_records_history_with_gap():
+    sw = Switch(**PF1, contact=KelvinVoigt(1e5, 0.01))
+    r = simulate(sw, HalfSine(300 * G, 500e-6), 2e-3, n_samples=501)
+    assert isinstance(r, Response)
+    assert r.t.shape == (501,) and r.displacement.shape == (501,)
+    assert r.velocity.shape == (501,) and r.contact_force.shape == (501,)
+    assert r.t[0] == 0.0 and r.t[-1] == pytest.approx(r.horizon, rel=1e-15)  # uniform grid
+    assert r.gap == PF1["gap"]
+    u = r.displacement[~np.isnan(r.displacement)]
+    assert u.max() <= r.max_displacement + 1e-15  # the max is exact, samples cannot beat it
+    assert u.max() > r.gap  # it closed, and the history shows it
+    # the contact force is nonzero only beyond the gap
+    assert np.all(r.contact_force[r.displacement < r.gap] == 0.0)
+    assert r.contacts.shape == (1, 2)
+
+
+def test_history_has_no_missing_samples():
+    sw = Switch(**PF1)
+    r = simulate(sw, HalfSine(300 * G, 500e-6), 2e-3, n_samples=11)
+    assert not np.isnan(r.displacement).any()
+
+
+def test_reference_history_matches_fast_history():
+    sw = Switch(**PF1, contact=KelvinVoigt(1e5, 0.01))
+    p = HalfSine(300 * G, 500e-6)
+    a = simulate(sw, p, 2e-3, n_samples=201)
+    b = simulate(sw, p, 2e-3, n_samples=201, method="reference")
+    ok = ~np.isnan(a.displacement)
+    # closed form vs DOP853 at rtol 1e-12: 1e-12 m on ~5e-4 m displacements
+    np.testing.assert_allclose(a.displacement[ok], b.displacement[ok], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(a.contact_force[ok], b.contact_force[ok], rtol=0, atol=1e-6)
+
+
+def test_bad_input_is_rejected():
+    sw = Switch(**PF1)
+    p = HalfSine(300 * G, 500e-6)
+    with pytest.raises(InputError, match="switch must be a gswitch.Switch"):
+        simulate(dict(PF1), p)
+    with pytest.raises(InputError, match="method must be"):
+        simulate(sw, p, method="euler")
+    with pytest.raises(InputError, match="n_samples must be an integer >= 2"):
+        simulate(sw, p, n_samples=1)
+    with pytest.raises(InputError, match="do not broadcast"):
+        simulate(sw.replace(stiffness=np.array([48.0, 68.0])), HalfSine(np.ones(3) * G, 1e-3))
+    with pytest.raises(InputError, match="duration must be > 0"):
+        simulate(sw, p, duration=-1.0)
+    with pytest.raises(InputError, match="pulse must be a gswitch pulse"):
+        simulate(sw, 300 * G)
