@@ -109,26 +109,19 @@ def test_fast_matches_reference_nonlinear_laws(law):
         # times (Impact, Adams defaults), <= 1e-14 s (Hunt-Crossley), <= 1e-14 m on dm;
         # target 1e-9 s / 1e-9 m
         _agree(fast, ref, t_tol=1e-9, u_tol=1e-9)
-        # the fast path takes the peak force at step ends only (measured up to 4.6e-4 low);
-        # the reference root-finds dP/dt = 0 (checked against 2e5 dense samples)
+        # the fast path samples the force at step ends and 7 interior points of the quintic
+        # interpolant (measured ~5e-6 low); the reference root-finds dP/dt = 0 (checked
+        # against 2e5 dense samples)
         pf, pr = fast["peak_contact_force"], ref["peak_contact_force"]
         assert np.all(pf <= pr * (1 + 1e-9))
-        assert_allclose(pf, pr, rtol=2e-3)
-
-
-_MISS = pytest.mark.xfail(
-    strict=True,
-    reason="numpy engine (core.py) misses re-contacts after a first contact with duration=None: "
-    "KV re-contact is taken by event 7 below the gap without contact_on; Impact re-closure after "
-    "an NL separation at u = d is not detected (the case stops at a FREE crest above the gap)",
-)
+        assert_allclose(pf, pr, rtol=1e-4)
 
 
 @pytest.mark.parametrize(
     "contact, method",
     [(KelvinVoigt(1e5, 0.01), "fast"),
-     pytest.param(KelvinVoigt(1e5, 0.01), "numpy", marks=_MISS),
-     pytest.param(Impact(), "fast", marks=_MISS)],
+     (KelvinVoigt(1e5, 0.01), "numpy"),
+     (Impact(), "fast")],
     ids=["kv-fast", "kv-numpy", "impact-fast"],
 )
 def test_fast_matches_reference_whole_response_bounces(contact, method):
@@ -340,7 +333,8 @@ def _bisect(f, lo, hi, n_iter=80):
     return hi
 
 
-def test_grazing_closures_are_never_missed():
+@pytest.mark.parametrize("method", ["fast", "numpy"])
+def test_grazing_closures_are_never_missed(method):
     rng = np.random.default_rng(459)
     n, T = 2000, 2e-3
     m, k, zeta, peak, width = _linear_batch(rng, n)
@@ -364,12 +358,12 @@ def test_grazing_closures_are_never_missed():
     assert keep.sum() > 0.9 * n
     base = Switch(mass=m, stiffness=k, gap=1.0, damping_ratio=zeta)
     pulse = HalfSine(peak, width)
-    r_in = simulate(base.replace(gap=dm * (1 - 1e-6)), pulse, T)
-    r_out = simulate(base.replace(gap=dm * (1 + 1e-6)), pulse, T)
+    r_in = simulate(base.replace(gap=dm * (1 - 1e-6)), pulse, T, method=method)
+    r_out = simulate(base.replace(gap=dm * (1 + 1e-6)), pulse, T, method=method)
     # excursions of 1e-6 dm (~5e-10 m, some shorter than 1 us) must be seen; and none invented
     assert np.all(r_in.closed[keep])
     assert not np.any(r_out.closed)
-    # the engine's max is the exact one: relative 1e-12 (closed form vs closed form + bisection)
+    # the engine's max is the exact one: relative 1e-12 (measured 4.4e-16)
     assert_allclose(r_out.max_displacement, dm, rtol=1e-12)
     # first passage: the first grid crossing, else the hidden one just before the crest
     gap = dm * (1 - 1e-6)
@@ -379,7 +373,7 @@ def test_grazing_closures_are_never_missed():
     lo = np.where(direct, tg[np.maximum(j - 1, 0)], tg[np.maximum(i - 1, 0)])
     hi = np.where(direct, tg[j], tc)
     t_first = _bisect(lambda t: ev(t)[0] - gap, lo, hi)
-    # 1 ns is the criterion; the grazing crossing itself is conditioned to ~1e-14 s here
+    # 1 ns is the criterion (measured 4e-16 s); the grazing crossing is conditioned to ~1e-14 s
     dt = np.abs(r_in.closure_time - t_first)[keep]
     assert dt.max() < 1e-9
     # and a subset against brentq on the reference's own dense DOP853 solution

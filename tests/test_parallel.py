@@ -38,6 +38,9 @@ def noisy_chunk(chunk):
         killed = Path(marks, "killed")
         if not killed.exists():
             killed.touch()
+            # the pause lets the client fetch this worker's earlier results first: a fetch in
+            # flight when a worker dies can stall dask's gather for ~30 s (a dask race)
+            time.sleep(0.5)
             os._exit(1)  # the worker process dies mid-task, without any cleanup
     time.sleep(p.get("sleep", 0.0))
     rng = np.random.default_rng(chunk_seed(p["seed"], chunk.index))

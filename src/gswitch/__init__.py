@@ -1,10 +1,24 @@
-"""gswitch: shock response, closure and design of inertial switches."""
+"""gswitch: shock response, closure and design of inertial switches.
+
+A small curated API; everything is SI inside (kg, m, s, N, m/s^2). See the README.
+"""
 
 from .contact import Flores, HuntCrossley, Impact, KelvinVoigt, LankaraniNikravesh
 from .errors import InputError
+from .pulses import (
+    G,
+    HalfSine,
+    Haversine,
+    InitialPeakSawtooth,
+    Rectangular,
+    Tabulated,
+    TerminalPeakSawtooth,
+    Trapezoid,
+    Triangle,
+)
+from .simulate import Response, simulate
 from .switch import Switch
-
-G = 9.80665  # standard gravity [m/s^2] (CGPM 1901)
+from .theory import peak, response, shock_spectrum
 
 __all__ = [
     "G",
@@ -15,5 +29,18 @@ __all__ = [
     "LankaraniNikravesh",
     "Flores",
     "KelvinVoigt",
+    "HalfSine",
+    "Haversine",
+    "Rectangular",
+    "Trapezoid",
+    "Triangle",
+    "InitialPeakSawtooth",
+    "TerminalPeakSawtooth",
+    "Tabulated",
+    "simulate",
+    "Response",
+    "response",
+    "peak",
+    "shock_spectrum",
 ]
 __version__ = "0.1.0"

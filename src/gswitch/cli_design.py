@@ -710,8 +710,8 @@ def _design_text(spec, switch, ranges, selection, candidate_rows, result) -> str
             out.append("  none: no value meets every requirement")
         for lab, ivs in zip(_labels(fr.requirements), fr.requirement_intervals, strict=True):
             text = ", ".join(f"{_fmt(fr.parameter, a)} .. {_fmt(fr.parameter, b)}"
-                             for a, b in ivs) or "never"
-            out.append(f"  {lab}: met for {text}")
+                             for a, b in ivs)
+            out.append(f"  {lab}: " + (f"met for {text}" if text else "never met"))
     if candidate_rows is not None:
         out.append("")
         names = list(selection.design)
@@ -804,7 +804,7 @@ def _design_outputs(out: Path, spec, switch, ranges, selection, candidate_rows) 
         else:
             report.add_paragraph("No value in the searched range meets every requirement.")
         per = [[lab, ", ".join(f"{_fmt(fr.parameter, a)} .. {_fmt(fr.parameter, b)}"
-                               for a, b in ivs) or "never"]
+                               for a, b in ivs) or "never met"]
                for lab, ivs in zip(labels, fr.requirement_intervals, strict=True)]
         report.add_table(pd.DataFrame(per, columns=["requirement", "met for"]))
     if candidate_rows is not None:

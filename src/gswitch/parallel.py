@@ -504,6 +504,8 @@ def _run_dask(func, todo, client, finish) -> None:
         # loop=: as_completed would otherwise use the default client, which may be another one
         for future, result in as_completed(list(futures), loop=client.loop, with_results=True):
             finish(futures.pop(future), result)
+            # kept here now: free the worker's copy, so losing that worker later costs nothing
+            future.release()
     except BaseException:
         if futures:
             try:

@@ -145,7 +145,9 @@ def _fire_chunk(chunk: parallel.Chunk) -> dict[str, np.ndarray]:
 
     job: _Job = chunk.payload
     sw = _sample_switch(job.switch, chunk.size, parallel.chunk_seed(job.seed, chunk.index))
-    r = simulate(sw, job.pulse, job.duration)
+    # closure happens before the first contact: the contact law cannot change the verdict
+    r = simulate(sw.replace(contact=None, back_stop=sw.has_back_stop), job.pulse, job.duration,
+                 record=False)
     closed = np.broadcast_to(np.asarray(r.closed, dtype=bool), (chunk.size,))
     status = np.broadcast_to(np.asarray(r.status), (chunk.size,))
     return {
@@ -281,6 +283,10 @@ def fire_probability(
 
     with ``k`` closures out of ``n`` draws and ``B(q; a, b)`` the beta quantile
     (Clopper-Pearson, exact: the interval covers ``p`` with probability >= ``1 - alpha``).
+
+    The verdict is the closure of the full model (preload, back stop, damping, gain); the
+    contact law is not simulated, since closure happens before the first contact and the law
+    cannot change it.
 
     Parameters
     ----------

@@ -61,8 +61,10 @@ DEFAULT_WIDTH_BOUNDS = (1.0e-6, 1.0e-1)
 _UNIT_PEAK = 1.0
 #: Cap on the iterations of a bracketing search (bisection halves 1e7 to 1e-9 in ~55).
 _MAX_ITER = 200
-#: Golden-section ratio (bounded minimisation of the critical peak over the width).
-_GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
+#: Bounded minimisation of the critical peak over the width: trial widths per round and rounds
+#: (each round shrinks the interval by 2 / (points + 1): 4 rounds of 8 points reach 2.4e-3).
+_ZOOM_POINTS = 8
+_ZOOM_ROUNDS = 4
 
 
 # ---------------------------------------------------------------------------------- the batch
@@ -555,9 +557,11 @@ def critical_overload(
     .. math:: a^* = \\min_{t_{min} \\le t_0 \\le t_{max}} a_c(t_0)
 
     :func:`critical_peak` on the width grid (one batch search for all designs and widths),
-    then a bounded golden-section minimisation in width between the grid neighbours of the
-    best grid width (all designs together, one batch search per step, down to 1e-3 of that
-    interval); the result is the lowest critical peak evaluated.
+    then a bounded minimisation in width between the grid neighbours of the best grid width:
+    4 rounds of 8 trial widths, each round centred on the best width so far and 2/9 as wide
+    (all designs and trial widths in ONE batch search per round; the final interval is 2.4e-3
+    of the first). The result is the lowest critical peak evaluated, so it is never above
+    the grid minimum.
     """
     w = _widths(widths)
     if not isinstance(switch, Switch):
@@ -589,29 +593,25 @@ def critical_overload(
     if w.size > 1:
         ws = np.sort(w)
         rank = np.searchsorted(ws, w[j])
-        a_ = ws[np.maximum(rank - 1, 0)]
-        b_ = ws[np.minimum(rank + 1, w.size - 1)]
-
-        def cp(x):
-            v = critical_peak(switch, x.reshape(out_shape), shape, duration,
-                              pulse_kwargs=pulse_kwargs, **kw)
-            v = np.asarray(v, dtype=float).reshape(cases)
-            return np.where(np.isnan(v), np.inf, v)
-
-        x1 = b_ - _GOLDEN * (b_ - a_)
-        x2 = a_ + _GOLDEN * (b_ - a_)
-        f1, f2 = cp(x1), cp(x2)
-        best = np.minimum(best, np.minimum(f1, f2))
-        tol = 1e-3 * (b_ - a_)
-        while np.any(b_ - a_ > tol):  # golden section: the bracket shrinks by 0.618 per step
-            left = f1 < f2  # the minimum lies in [a, x2]
-            b_ = np.where(left, x2, b_)
-            a_ = np.where(left, a_, x1)
-            x1, x2 = (np.where(left, b_ - _GOLDEN * (b_ - a_), x2),
-                      np.where(left, x1, a_ + _GOLDEN * (b_ - a_)))
-            fnew = cp(np.where(left, x1, x2))
-            f1, f2 = np.where(left, fnew, f2), np.where(left, f1, fnew)
-            best = np.minimum(best, fnew)
+        lo_end = ws[np.maximum(rank - 1, 0)]
+        hi_end = ws[np.minimum(rank + 1, w.size - 1)]
+        a_, b_, x_best = lo_end, hi_end, w[j]
+        switch1 = _expand(switch, 1)
+        dur1 = _pad(duration, 1)
+        kw1 = {k: _pad(v, 1) for k, v in pulse_kwargs.items()}
+        frac = np.arange(1, _ZOOM_POINTS + 1) / (_ZOOM_POINTS + 1)
+        for _ in range(_ZOOM_ROUNDS):  # each round: ONE batch search at all trial widths
+            xs = a_[:, None] + (b_ - a_)[:, None] * frac[None, :]
+            v = critical_peak(switch1, xs.reshape(out_shape + (_ZOOM_POINTS,)), shape, dur1,
+                              pulse_kwargs=kw1, **kw)
+            v = np.asarray(v, dtype=float).reshape(cases, _ZOOM_POINTS)
+            v = np.where(np.isnan(v), np.inf, v)
+            k = np.argmin(v, axis=1)
+            better = v[np.arange(cases), k] < best
+            best = np.where(better, v[np.arange(cases), k], best)
+            x_best = np.where(better, xs[np.arange(cases), k], x_best)
+            h = (b_ - a_) / (_ZOOM_POINTS + 1)
+            a_, b_ = np.maximum(lo_end, x_best - h), np.minimum(hi_end, x_best + h)
     best = np.where(np.isinf(best), np.nan, best).reshape(out_shape)
     return float(best) if best.ndim == 0 else best
 

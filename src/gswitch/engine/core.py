@@ -338,10 +338,20 @@ class _Engine:
             dd = hd & ~use_h
             if dd.any():
                 ii = np.nonzero(dd)[0]
-                # a hidden crest in an earlier interval may have been rejected; direct is next
+                lo = tg[ii, kd[ii]]
+                hi = tg[ii, kd[ii] + 1].copy()
+                fhi = f[ii, kd[ii] + 1].copy()
+                # a crest inside the interval: the first crossing lies before it
+                cr = (fp[ii, kd[ii]] > 0) & (fp[ii, kd[ii] + 1] <= 0)
+                if cr.any():
+                    jj = ii[cr]
+                    subc = _SubFun(fun, jj)
+                    tc = safe_newton(lambda x: subc.d(x), tg[jj, kd[jj]], tg[jj, kd[jj] + 1],
+                                     fp[jj, kd[jj]], fp[jj, kd[jj] + 1])
+                    hi[cr] = tc
+                    fhi[cr] = np.maximum(subc.f(tc), fhi[cr])
                 sub = _SubFun(fun, ii)
-                r = safe_newton(lambda x: sub.fd(x), tg[ii, kd[ii]], tg[ii, kd[ii] + 1],
-                                f[ii, kd[ii]], f[ii, kd[ii] + 1])
+                r = safe_newton(lambda x: sub.fd(x), lo, hi, f[ii, kd[ii]], fhi)
                 out[ii] = np.minimum(out[ii], r)
             return out
 
@@ -420,7 +430,7 @@ class _Engine:
             t_pk = up_cross(-Pd, -(K * a), None, f_negPd, kvm)
             consider(t_pk, 6)
             # re-contact while still past the gap after a force release
-            t_on = up_cross(np.where(u > d[:, None], P, -1.0), Pd, None, f_P, free & ~below)
+            t_on = up_cross(np.where(u > d[:, None], P, -1.0), Pd, None, f_P, free & (u[:, 0] > d))
             consider(t_on, 7)
         # window end
         t_w = tau0 + span
@@ -669,7 +679,14 @@ class _Engine:
             u[so] = ucut
             v[so] = vcut
             Pe = kernel({k: w[so] for k, w in cp.items()}, ucut - d[so], vcut, vm[so])
-            self.pmax[idx[so]] = np.maximum(self.pmax[idx[so]], np.maximum(P_end * ~sp, Pe))
+            pk = np.maximum(P_end * ~sp, Pe)
+            # the force peak lies inside a step: sample the quintic interpolant there too
+            frac = np.where(sp, (tcut - ts[ok]) / hs_o, 1.0)
+            cpo = {k: w[so] for k, w in cp.items()}
+            for x in (0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875):
+                ux, vx = _hermite5(u0_, v0_, a0_, un_o, vn_o, a1_, hs_o, x * frac)
+                pk = np.maximum(pk, kernel(cpo, ux - d[so], vx, vm[so]))
+            self.pmax[idx[so]] = np.maximum(self.pmax[idx[so]], pk)
             done_sep = sp
             sep[so[done_sep]] = True
             finished = done_sep | (tcut >= tend[so])

@@ -225,7 +225,13 @@ if HAVE_NUMBA:
                 pb[q] = f1
                 r = np.inf
                 if fa[q] < 0.0 and f0 >= 0.0:
-                    r = _newton(kq, 0, P, ta, tb, fa[q], f0, d, K, Cc)
+                    hi = tb
+                    fh = f0
+                    if pa[q] > 0.0 and f1 <= 0.0:  # a crest inside: the crossing precedes it
+                        hi = _newton(kq, 1, P, ta, tb, pa[q], f1, d, K, Cc)
+                        fh, _, _ = _efun(kq, P, hi, d, K, Cc)
+                        fh = max(fh, 0.0)
+                    r = _newton(kq, 0, P, ta, hi, fa[q], fh, d, K, Cc)
                 elif fa[q] < 0.0 and f0 < 0.0 and pa[q] > 0.0 and f1 <= 0.0:
                     tc = _newton(kq, 1, P, ta, tb, pa[q], f1, d, K, Cc)
                     fc, _, _ = _efun(kq, P, tc, d, K, Cc)

@@ -1,0 +1,142 @@
+"""Tests of gswitch.design: requirements, drop pulses, margins, feasible ranges, selection."""
+
+import math
+
+import numpy as np
+import pytest
+
+from gswitch import G, Switch
+from gswitch.design import (
+    MustFire,
+    MustNotFire,
+    drop_pulse,
+    feasible_range,
+    margin,
+    select,
+    velocity_change_pulse,
+)
+from gswitch.errors import InputError
+from gswitch.pulses import HalfSine, Haversine, Rectangular, Trapezoid
+from gswitch.simulate import simulate
+from gswitch.theory import peak
+
+LINEAR = Switch(mass=0.067e-3, stiffness=48.0, gap=0.53e-3)  # paper's Eq. 1 model, K = 48 N/m
+FIRE = MustFire(HalfSine(100 * G, 600e-6), "fire")
+NO_FIRE = MustNotFire(Haversine(40 * G, 300e-6), "no-fire")
+
+
+def test_harris_drop_velocity_change_half_sine_and_haversine():
+    v = math.sqrt(2 * G * 1.5)
+    # exact closed forms: pi dv / (2 t0) and 2 dv / t0; 1e-12 is rounding
+    assert drop_pulse(1.5, 100e-6).peak == pytest.approx(math.pi * v / 2e-4, rel=1e-12)
+    assert drop_pulse(1.5, 100e-6, "haversine").peak == pytest.approx(2 * v / 1e-4, rel=1e-12)
+    p = drop_pulse(1.0, 200e-6, "half-sine", rebound=0.5)
+    assert p.impulse == pytest.approx(1.5 * math.sqrt(2 * G), rel=1e-12)  # dv = (1 + e) v
+
+
+def test_velocity_change_pulse_impulse_equals_dv_for_every_shape():
+    for shape, kw in (("rectangular", {}), ("triangle", {}), ("terminal-peak-sawtooth", {}),
+                      ("trapezoid", {"rise": 1e-4, "fall": 2e-4})):
+        p = velocity_change_pulse(2.0, 1e-3, shape, **kw)
+        assert p.impulse == pytest.approx(2.0, rel=1e-12)  # definition; rounding only
+    assert isinstance(velocity_change_pulse(1.0, 1e-3, Rectangular), Rectangular)
+    assert isinstance(velocity_change_pulse(1.0, 1e-3, "trapezoid", rise=1e-4, fall=1e-4),
+                      Trapezoid)
+
+
+def test_theory_peak_is_the_gap_bound_of_a_must_fire():
+    dm = peak(LINEAR, FIRE.pulse).displacement
+    fr = feasible_range(LINEAR, "gap", [FIRE], (0.1e-3, 2e-3))
+    assert len(fr.intervals) == 1
+    low, high = fr.intervals[0]
+    assert low == 0.1e-3  # closes for every smaller gap: the bound itself
+    assert high == pytest.approx(dm, rel=1e-6)  # the judged tolerance: flip refined to 1e-6
+
+
+def test_stiffness_bounds_are_where_the_verdicts_flip():
+    fr = feasible_range(LINEAR, "stiffness", [FIRE, NO_FIRE], (5.0, 500.0), rtol=1e-7)
+    assert fr.feasible
+    for lo, hi in fr.intervals:
+        for edge in (lo, hi):
+            if edge in fr.bounds:
+                continue
+            # just inside the interval every requirement is met, just outside one is not;
+            # 1e-6 relative steps are above the 1e-7 refinement
+            inside = edge * (1 + 1e-6) if edge == lo else edge * (1 - 1e-6)
+            outside = edge * (1 - 1e-6) if edge == lo else edge * (1 + 1e-6)
+            sw = LINEAR.replace(stiffness=np.array([inside, outside]))
+            fired = simulate(sw, FIRE.pulse).closed
+            no_fire_fired = simulate(sw, NO_FIRE.pulse).closed
+            met = fired & ~no_fire_fired
+            assert met.tolist() == [True, False]
+
+
+def test_feasible_range_upper_stiffness_bound_matches_exact_threshold():
+    # linear model: the switch closes iff gap <= dm(k); dm is exact from theory.peak
+    fr = feasible_range(LINEAR, "stiffness", [FIRE], (5.0, 500.0))
+    k_hi = fr.intervals[0][1]
+    dm = peak(LINEAR.replace(stiffness=np.array([k_hi * (1 - 2e-6), k_hi * (1 + 2e-6)])),
+              FIRE.pulse).displacement
+    assert dm[0] >= LINEAR.gap > dm[1]  # the flip lies within 2e-6 of the reported bound
+
+
+def test_feasible_range_empty_when_requirements_conflict():
+    # no-fire at 101 g needs a stiffer spring than all-fire at 100 g allows
+    strict = MustNotFire(HalfSine(101 * G, 600e-6), "a slightly stronger pulse")
+    fr = feasible_range(LINEAR, "stiffness", [FIRE, strict], (5.0, 500.0))
+    assert fr.intervals == []
+    assert fr.requirement_intervals[0] and fr.requirement_intervals[1]  # each alone is met
+    # at 99 g a narrow band remains, bounded by the two flips
+    loose = MustNotFire(HalfSine(99 * G, 600e-6), "a slightly weaker pulse")
+    fr = feasible_range(LINEAR, "stiffness", [FIRE, loose], (5.0, 500.0))
+    assert len(fr.intervals) == 1
+    assert fr.intervals[0] == (fr.flips[1][0], fr.flips[0][0])
+
+
+def test_linear_margin_is_exact():
+    dm1 = peak(LINEAR, HalfSine(1.0, 600e-6)).displacement
+    critical = LINEAR.gap / dm1  # a_c = d / dm(unit peak) exactly, for the linear model
+    m_fire = margin(LINEAR, FIRE)
+    m_no = margin(LINEAR, NO_FIRE)
+    assert m_fire == pytest.approx((100 * G - critical) / critical, rel=1e-9)  # closed form
+    dm_h = peak(LINEAR, Haversine(1.0, 300e-6)).displacement
+    crit_h = LINEAR.gap / dm_h
+    assert m_no == pytest.approx((crit_h - 40 * G) / crit_h, rel=1e-9)
+    fr = feasible_range(LINEAR, "stiffness", [FIRE, NO_FIRE], (5.0, 500.0))
+    m = fr.margins(at=LINEAR.stiffness)
+    assert m["fire"] == pytest.approx(m_fire, rel=1e-12)  # same computation
+
+
+def test_select_candidates_evaluates_exactly_those():
+    s = select(LINEAR, {"stiffness": [48.0, 68.0, 88.0]}, [FIRE, NO_FIRE])
+    assert s.feasible["stiffness"].values.tolist() == [48.0, 68.0, 88.0]
+    worst = s.worst_margin.values
+    assert s.design["stiffness"] == [48.0, 68.0, 88.0][int(np.argmax(worst))]
+    assert s.margin == pytest.approx(worst.max())
+    assert (s.feasible.values == (worst >= 0)).all()
+    for k, w in zip((48.0, 68.0, 88.0), worst, strict=True):
+        ms = [margin(LINEAR.replace(stiffness=k), r) for r in (FIRE, NO_FIRE)]
+        assert w == pytest.approx(min(ms), rel=1e-9)  # same margins one by one
+
+
+def test_select_two_parameters_gives_a_map_and_its_best_point():
+    s = select(LINEAR, {"stiffness": (10.0, 200.0), "gap": (0.2e-3, 1.0e-3)}, [FIRE, NO_FIRE],
+               n_grid=12)
+    assert s.feasible.dims == ("stiffness", "gap")
+    assert s.feasible.shape == (12, 12)
+    assert s.any_feasible and not s.feasible.values.all()
+    assert s.margin == pytest.approx(float(s.worst_margin.max()))
+    assert s.margin >= 0
+
+
+def test_bad_inputs_raise_one_line_input_errors():
+    with pytest.raises(InputError, match="parameter must be one of"):
+        feasible_range(LINEAR, "width", [FIRE], (1.0, 2.0))
+    with pytest.raises(InputError, match="high > low"):
+        feasible_range(LINEAR, "gap", [FIRE], (2e-3, 1e-3))
+    with pytest.raises(InputError, match="MustFire"):
+        feasible_range(LINEAR, "gap", [HalfSine(1.0, 1.0)], (1e-3, 2e-3))
+    with pytest.raises(InputError, match="single pulse"):
+        MustFire(HalfSine([1.0, 2.0], 1e-3))
+    with pytest.raises(InputError, match="rebound"):
+        drop_pulse(1.0, 1e-4, rebound=1.5)

@@ -1,0 +1,249 @@
+"""Tests of gswitch.thresholds: critical peak / width / curve / overload and phase maps."""
+
+import numpy as np
+import pytest
+
+from gswitch import G, Impact, InputError, KelvinVoigt, Switch
+from gswitch.pulses import HalfSine, Tabulated, Trapezoid
+from gswitch.simulate import simulate
+from gswitch.thresholds import (
+    critical_curve,
+    critical_overload,
+    critical_peak,
+    critical_width,
+    phase_map,
+)
+
+MASS = 0.067e-3  # PF-1 impact rod [kg] (Cui 2025, Section 2)
+GAP = 0.53e-3  # PF-1 gap [m]
+PF1 = Switch(mass=MASS, stiffness=48.0, gap=GAP)  # as published, the paper's Eq. (1) model
+#: A preloaded, tilting equivalent model (seat threshold 0.02 / (1.5 m) = 20 g).
+PRELOADED = Switch(mass=MASS, stiffness=48.0, gap=GAP, preload=0.02, gain=1.5)
+PAPER_PEAKS = np.arange(200.0, 401.0, 50.0) * G  # Cui 2025, Section 4: 200-400 g, step 50
+PAPER_WIDTHS = np.arange(100.0, 1001.0, 100.0) * 1e-6  # 100-1000 us, step 100
+
+
+def half_sine_max_displacement(stiffness, mass, gap_unused, peak, width, duration):
+    """Undamped half-sine response maximum from the closed form (Cui 2025, Eq. 2-3).
+
+    Forced: u = A/(wn^2 - w0^2) (sin w0 t - w0/wn sin wn t) for t < t0, then free vibration
+    from u(t0), v(t0). The maximum is found on 400,001 samples of the closed form plus, for the
+    whole response, the residual amplitude sqrt(u0^2 + (v0/wn)^2).
+    """
+    wn = np.sqrt(stiffness / mass)
+    w0 = np.pi / width
+    amp = peak / (wn**2 - w0**2)
+    horizon = duration if duration is not None else width
+    t = np.linspace(0.0, horizon, 400_001)
+    tau = np.clip(t - width, 0.0, None)
+    tf = np.minimum(t, width)
+    u_forced = amp * (np.sin(w0 * tf) - w0 / wn * np.sin(wn * tf))
+    u0 = amp * (np.sin(w0 * width) - w0 / wn * np.sin(wn * width))
+    v0 = amp * w0 * (np.cos(w0 * width) - np.cos(wn * width))
+    u = np.where(t <= width, u_forced, u0 * np.cos(wn * tau) + v0 / wn * np.sin(wn * tau))
+    best = u.max()
+    if duration is None:
+        best = max(best, np.hypot(u0, v0 / wn))
+    return best
+
+
+# widths chosen away from the resonance w0 = wn (t0 = pi/wn = 3.7 ms) for the formula above
+@pytest.mark.parametrize("duration", [2e-3, None])
+def test_cui2025_eq3_linear_critical_peak_matches_closed_form(duration):
+    widths = np.array([1e-4, 2.5e-4, 5e-4, 1e-3])
+    c = critical_peak(PF1, widths, duration=duration)
+    expected = [
+        1.0 * GAP / half_sine_max_displacement(48.0, MASS, GAP, 1.0, w, duration) for w in widths
+    ]
+    # the sampled maximum is within (wn dt)^2 / 2 ~ 1e-11 of the crest; engine roots ~1e-12
+    np.testing.assert_allclose(c, expected, rtol=1e-6)
+    # as-published PF-1 at 1 ms: ~77 g (DESIGN.md section 5: "critical overloads near 77 g")
+    assert 70 * G < c[-1] < 85 * G
+
+
+def test_linear_exact_value_agrees_with_bisection_search():
+    widths = np.array([1e-4, 4e-4, 1e-3])
+    exact = critical_peak(PF1, widths, duration=2e-3)
+    searched = critical_peak(PF1, widths, duration=2e-3, method="bracket", rtol=1e-11)
+    # the search stops at hi - lo <= 1e-11 hi; the verdict itself is exact to ~1e-12
+    np.testing.assert_allclose(searched, exact, rtol=1e-9)
+
+
+CONTACT_MODELS = {
+    "linear": PF1,
+    "kelvin-voigt": PF1.replace(contact=KelvinVoigt(stiffness=1e3, damping=0.05)),
+    "kelvin-voigt+preload": PRELOADED.replace(contact=KelvinVoigt(stiffness=1e3, damping=0.05)),
+    "impact+preload": PRELOADED.replace(contact=Impact()),
+    "impact+preload+damping": PRELOADED.replace(damping_ratio=0.05, contact=Impact()),
+}
+
+
+@pytest.mark.parametrize("duration", [2e-3, None])
+@pytest.mark.parametrize("model", list(CONTACT_MODELS))
+def test_verdict_flips_across_every_threshold(model, duration):
+    sw = CONTACT_MODELS[model]
+    widths = np.array([1e-4, 3e-4, 6e-4, 1e-3])
+    rtol = 1e-4
+    c = critical_peak(sw, widths, duration=duration, rtol=rtol)
+    assert np.isfinite(c).all()
+    # the full model, contact law included, on both sides of the threshold (2 rtol margin:
+    # the returned value closes and the search bracket is at most rtol wide)
+    above = simulate(sw, HalfSine(c * (1 + 2 * rtol), widths), duration)
+    below = simulate(sw, HalfSine(c * (1 - 2 * rtol), widths), duration)
+    assert above.closed.all()
+    assert not below.closed.any()
+
+
+def test_preloaded_threshold_is_above_the_release_threshold():
+    c = critical_peak(PRELOADED, np.array([1e-4, 1e-3]), duration=2e-3)
+    assert (c > PRELOADED.threshold).all()  # nothing moves at or below F0 / (gain m)
+
+
+@pytest.mark.parametrize(
+    "field, values, sign",
+    [
+        ("gap", [0.3e-3, 0.4e-3, 0.53e-3, 0.7e-3], +1),
+        ("stiffness", [30.0, 48.0, 68.0, 88.0, 120.0], +1),
+        ("gain", [1.0, 1.25, 1.5, 2.0], -1),
+    ],
+)
+@pytest.mark.parametrize("base", [PF1, PRELOADED])
+def test_threshold_rises_with_gap_and_stiffness_and_falls_with_gain(base, field, values, sign):
+    widths = np.array([1e-4, 5e-4, 1e-3])
+    sw = base.replace(**{field: np.array(values)[:, None]})
+    c = critical_peak(sw, widths, duration=2e-3)
+    assert c.shape == (len(values), widths.size)
+    assert (sign * np.diff(c, axis=0) > 0).all()
+
+
+def test_broadcast_result_equals_one_case_at_a_time():
+    sw = PRELOADED.replace(stiffness=np.array([48.0, 88.0])[:, None])
+    widths = np.array([2e-4, 8e-4])
+    c = critical_peak(sw, widths, duration=2e-3)
+    assert c.shape == (2, 2)
+    for i, k in enumerate([48.0, 88.0]):
+        for j, w in enumerate(widths):
+            one = critical_peak(PRELOADED.replace(stiffness=k), w, duration=2e-3)
+            assert isinstance(one, float)
+            # same search, same trial sequence per case: the batch does not couple cases
+            assert one == pytest.approx(c[i, j], rel=1e-12)
+
+
+def test_phase_map_agrees_with_critical_curve():
+    sw = PRELOADED.replace(contact=Impact())
+    peaks = np.arange(20.0, 201.0, 10.0) * G
+    widths = np.arange(100.0, 1001.0, 100.0) * 1e-6
+    pm = phase_map(sw, peaks, widths, duration=2e-3)
+    curve = critical_curve(sw, widths, duration=2e-3)
+    assert pm.dims == ("peak", "width") and pm.dtype == bool
+    expected = peaks[:, None] >= curve.values[None, :]
+    # cells within the search tolerance of the curve are ambiguous; none is on this grid
+    assert (np.abs(peaks[:, None] / curve.values[None, :] - 1) > 1e-3).all()
+    np.testing.assert_array_equal(pm.values, expected)
+    assert 0 < expected.sum() < expected.size  # the map holds both verdicts
+
+
+def test_critical_curve_is_a_dataarray_of_critical_peaks():
+    widths = np.array([1e-4, 5e-4, 1e-3])
+    curve = critical_curve(PRELOADED, widths, duration=2e-3)
+    assert curve.name == "critical_peak" and curve.dims == ("width",)
+    assert curve.attrs["units"] == "m/s^2" and curve["width"].attrs["units"] == "s"
+    np.testing.assert_array_equal(curve["width"].values, widths)
+    np.testing.assert_array_equal(curve.values, critical_peak(PRELOADED, widths, duration=2e-3))
+
+
+#: Equivalent PF-1 models with a seat and a tilting rod: stiff enough that the critical
+#: overloads fall inside the paper's 200-400 g grid.
+CALIBRATED = Switch(mass=MASS, stiffness=np.array([150.0, 250.0, 400.0]), gap=GAP,
+                    preload=0.1, gain=1.5)
+
+
+def test_cui2025_grid_critical_overload_is_smallest_grid_peak_above_continuous_minimum():
+    grid = critical_overload(CALIBRATED, PAPER_WIDTHS, PAPER_PEAKS, duration=2e-3)
+    c = critical_peak(CALIBRATED.replace(stiffness=CALIBRATED.stiffness[:, None]),
+                      PAPER_WIDTHS, duration=2e-3)
+    minimum = c.min(axis=1)
+    # no grid peak within the search tolerance of a minimum: the comparison is unambiguous
+    assert (np.abs(PAPER_PEAKS[None, :] / minimum[:, None] - 1) > 1e-3).all()
+    expected = [PAPER_PEAKS[PAPER_PEAKS >= m].min() if (PAPER_PEAKS >= m).any() else np.nan
+                for m in minimum]
+    np.testing.assert_array_equal(grid, expected)
+    assert len(set(grid[np.isfinite(grid)])) >= 2  # the designs differ on the grid
+
+
+def test_continuous_critical_overload_is_the_minimum_over_the_width_range():
+    # whole response: the half-sine shock spectrum peaks near t0 = 0.8 T (Harris, ch. 8), so
+    # the critical peak has an interior minimum (near 3.3 ms / 2.4 ms for k = 400 / 800 N/m)
+    widths = np.array([0.5e-3, 1e-3, 2e-3, 4e-3, 8e-3])
+    sw = CALIBRATED.replace(stiffness=np.array([400.0, 800.0]))
+    best = critical_overload(sw, widths, rtol=1e-6)
+    column = sw.replace(stiffness=sw.stiffness[:, None])
+    on_grid = critical_peak(column, widths, rtol=1e-6)
+    dense_widths = np.geomspace(1e-3, 6e-3, 600)
+    dense = critical_peak(column, dense_widths, rtol=1e-6)
+    assert (np.argmin(dense, axis=1) > 0).all() and (np.argmin(dense, axis=1) < 599).all()
+    assert (best < on_grid.min(axis=1) * (1 - 1e-3)).all()  # the refinement found lower
+    # as low as a 600-point scan (spacing 0.23 %, the minimum is flat to ~1e-6 there), up to
+    # the search tolerance, and never meaningfully below it
+    np.testing.assert_allclose(best, dense.min(axis=1), rtol=1e-5)
+    assert (best <= dense.min(axis=1) * (1 + 2e-6)).all()
+
+
+def test_critical_width_flips_and_inverts_critical_peak():
+    peaks = np.array([80.0, 100.0, 150.0]) * G  # below ~64 g nothing closes within 2 ms
+    rtol = 1e-4
+    w = critical_width(PRELOADED, peaks, duration=2e-3, rtol=rtol)
+    assert np.isfinite(w).all()
+    above = simulate(PRELOADED, HalfSine(peaks, w * (1 + 2 * rtol)), 2e-3)
+    below = simulate(PRELOADED, HalfSine(peaks, w * (1 - 2 * rtol)), 2e-3)
+    assert above.closed.all() and not below.closed.any()
+    back = critical_peak(PRELOADED, w, duration=2e-3, rtol=1e-6)
+    # the width is known to rtol = 1e-4; near a transition the peak moves as fast as the width
+    np.testing.assert_allclose(back, peaks, rtol=5e-4)
+
+
+def test_critical_width_edges_of_the_bounds():
+    # nothing closes below the release threshold (20 g): NaN
+    assert np.isnan(critical_width(PRELOADED, 10 * G, duration=2e-3))
+    # at 1e6 g even the shortest width of the range closes: the low bound
+    assert critical_width(PF1, 1e6 * G, duration=2e-3, bounds=(1e-5, 1e-3)) == 1e-5
+
+
+def test_critical_peak_nan_outside_bounds_and_low_bound_when_it_closes():
+    assert np.isnan(critical_peak(PRELOADED, 5e-4, duration=2e-3, bounds=(0.0, 10 * G)))
+    assert np.isnan(critical_peak(PF1, 5e-4, duration=2e-3, bounds=(0.0, 10 * G)))
+    assert critical_peak(PRELOADED, 5e-4, duration=2e-3, bounds=(1e4 * G, 1e5 * G)) == 1e4 * G
+
+
+def test_trapezoid_with_fixed_rise_and_fall():
+    c = critical_peak(PRELOADED, 1e-3, Trapezoid, 2e-3, pulse_kwargs={"rise": 2e-4, "fall": 2e-4})
+    p = Trapezoid(c * (1 + 2e-4), 1e-3, 2e-4, 2e-4)
+    assert simulate(PRELOADED, p, 2e-3).closed
+    assert not simulate(PRELOADED, p.replace(peak=c * (1 - 2e-4)), 2e-3).closed
+
+
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (lambda: critical_peak(PF1, 5e-4, bounds=(1e5, 10.0)), "ordered"),
+        (lambda: critical_peak(PF1, 5e-4, bounds=(-1.0, 10.0)), ">= 0"),
+        (lambda: critical_peak(PF1, 5e-4, bounds=(0.0, np.inf)), "finite"),
+        (lambda: critical_peak(PF1, 5e-4, rtol=0.0), "rtol"),
+        (lambda: critical_peak(PF1, -5e-4), "width"),
+        (lambda: critical_peak(PF1, 5e-4, method="newton"), "method"),
+        (lambda: critical_peak("PF1", 5e-4), "Switch"),
+        (lambda: critical_peak(PF1, 5e-4, pulse_kwargs={"dwell": 1.0}), "dwell"),
+        (lambda: critical_peak(PF1, 5e-4, Tabulated([0, 1e-3], [0, 1.0])), "width"),
+        (lambda: critical_peak(PF1, 5e-4, "square-wave"), "square-wave"),
+        (lambda: critical_width(PF1, 100 * G, bounds=(0.0, 1e-3)), "> 0"),
+        (lambda: critical_width(PF1, 100 * G, n_scan=1), "n_scan"),
+        (lambda: critical_curve(PF1.replace(stiffness=np.array([48.0, 68.0])), [1e-4]), "one"),
+        (lambda: critical_curve(PF1, []), "empty"),
+        (lambda: critical_overload(PF1, [[1e-4, 2e-4]]), "1-D"),
+        (lambda: phase_map(PF1, [100 * G], []), "empty"),
+    ],
+)
+def test_bad_input_raises_one_line_input_error(call, match):
+    with pytest.raises(InputError, match=match) as info:
+        call()
+    assert "\n" not in str(info.value)
