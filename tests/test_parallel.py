@@ -298,6 +298,8 @@ def cluster():
             processes=True,
             host="127.0.0.1",
             dashboard_address=None,
+            # no dashboard; its health-check HTTP server on a free loopback port, not 8787
+            scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
         ) as cluster,
         distributed.Client(cluster) as client,
     ):

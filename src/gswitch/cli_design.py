@@ -749,7 +749,9 @@ def _check_out(out: Path) -> Path:
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise InputError(f"--out: cannot create folder {str(out)!r} ({exc.strerror or exc})")
+        raise InputError(
+            f"--out: cannot create folder {str(out)!r} ({exc.strerror or exc})"
+        ) from None
     return out
 
 
@@ -829,7 +831,9 @@ def _open_client(address: str):
     try:
         from dask.distributed import Client
     except ImportError:  # pragma: no cover - dask is a dependency
-        raise InputError("--scheduler needs dask.distributed (pip install 'dask[distributed]')")
+        raise InputError(
+            "--scheduler needs dask.distributed (pip install dask[distributed])"
+        ) from None
     try:
         return Client(address, timeout="10s", set_as_default=False)
     except (OSError, TimeoutError, ValueError) as exc:

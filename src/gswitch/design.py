@@ -15,7 +15,9 @@ threshold is; :func:`select` picks the design with the largest worst-case margin
 parameters (a grid, or exact candidate lists such as ``stiffness=[48, 68, 88]``).
 
 The closure verdicts come from :func:`gswitch.simulate.simulate` (the full model: preload,
-stops, contact law), the thresholds from :func:`gswitch.thresholds.critical_peak`.
+back stop, damping, gain; the contact law is left out since closure happens before the first
+contact, so it cannot change a verdict), the thresholds from
+:func:`gswitch.thresholds.critical_peak`.
 
 Source: gswitch DESIGN.md section 4 ("design"); Cui et al., Micromachines 2025, 16, 459,
 section 5 ("the inertial switch with the corresponding spring coefficient could be easily
@@ -292,9 +294,9 @@ def drop_pulse(
 
     Examples
     --------
-    >>> p = drop_pulse(1.5, 100e-6)  # v = 5.42 m/s, a0 = 8.5e4 m/s^2 = 8.7e3 g
+    >>> p = drop_pulse(1.5, 100e-6)  # v = 5.42 m/s, a0 = 8.52e4 m/s^2 = 8688 g
     >>> round(p.peak / G)
-    8680
+    8688
     """
     height = check_array("height", height, unit="m", positive=True)
     rebound = check_array("rebound", rebound, unit="-", nonnegative=True)
@@ -389,8 +391,10 @@ def _closed_cases(
         if not mask.any():
             continue
         sw = _with(switch, {k: np.asarray(v)[mask] for k, v in values.items()})
+        # closure happens before the first contact: the contact law cannot change the verdict
+        sw = sw.replace(contact=None, back_stop=sw.has_back_stop)
         pulse = _stack([r.pulse for r in reqs], req_index[mask])
-        r = simulate(sw, pulse, duration)
+        r = simulate(sw, pulse, duration, record=False)
         closed[mask] = np.broadcast_to(np.asarray(r.closed, dtype=bool), (int(mask.sum()),))
     return closed
 
@@ -671,7 +675,7 @@ def feasible_range(
     >>> fr = feasible_range(sw, "gap", [MustFire(_pulses.HalfSine(100 * G, 600e-6))],
     ...                     (0.1e-3, 2e-3))
     >>> round(fr.intervals[0][1] * 1e3, 4)  # [mm]: dm of the pulse
-    0.6058
+    0.4399
     """
     switch = _base_switch(switch)
     parameter = _check_parameter(switch, parameter)

@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Mapping, Sequence
+from dataclasses import fields
 from typing import Any
 
 import numpy as np
@@ -36,6 +37,7 @@ __all__ = [
     "sweep",
     "to_netcdf",
     "to_csv",
+    "contact_units",
     "SWITCH_AXES",
     "RESULT_VARIABLES",
     "SINGLE_CHUNK_MAX",
@@ -178,7 +180,7 @@ class _Spec:
                 raise InputError(f"sweep axis {name!r} must be finite; got {bad}")
             names.append(name)
             values.append(arr)
-        unknown_kw = sorted(set(pulse_kwargs) - {f for f in _init_fields(cls)})
+        unknown_kw = sorted(set(pulse_kwargs) - set(_init_fields(cls)))
         if unknown_kw:
             raise InputError(
                 f"pulse_kwargs: {cls.__name__} has no field {unknown_kw[0]!r}; "
@@ -201,7 +203,9 @@ class _Spec:
                 pulse_kwargs = {}
             _check_scalar_fields(cls.__name__, base.numeric(), swept)
         else:
-            _check_scalar_fields(cls.__name__, pulse_kwargs, swept)
+            _check_scalar_fields(
+                cls.__name__, {k: v for k, v in pulse_kwargs.items() if k in cls._units}, swept
+            )
         if duration is not None:
             if isinstance(duration, bool | str) or np.ndim(duration) != 0:
                 raise InputError(
@@ -257,8 +261,6 @@ class _Spec:
 
 
 def _init_fields(cls) -> tuple[str, ...]:
-    from dataclasses import fields
-
     return tuple(f.name for f in fields(cls) if f.init)
 
 
@@ -270,11 +272,7 @@ def _run_chunk(chunk) -> dict[str, np.ndarray]:
     r = simulate(spec.make_switch(spec.switch, vals), spec.make_pulse(vals), spec.duration,
                  record=False)
     n = chunk.stop - chunk.start
-    return {
-        k: np.broadcast_to(np.asarray(getattr(r, k)), (n,)).copy() if np.ndim(getattr(r, k)) == 0
-        else np.asarray(getattr(r, k)).reshape(n)
-        for k in RESULT_VARIABLES
-    }
+    return {k: np.asarray(getattr(r, k)).reshape(n) for k in RESULT_VARIABLES}
 
 
 def _default_chunk_size(n: int) -> int:
@@ -433,7 +431,7 @@ def sweep(
     fingerprint = None
     if store is not None:
         fingerprint = job_fingerprint(
-            "gswitch.sweep/1", spec.switch, spec.cls, spec.base, spec.pulse_kwargs,
+            "gswitch.sweep/1", __version__, spec.switch, spec.cls, spec.base, spec.pulse_kwargs,
             list(spec.names), list(spec.values), spec.duration, n, int(chunk_size),
         )
     results = run_chunks(

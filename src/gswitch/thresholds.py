@@ -293,8 +293,8 @@ def critical_peak(
     --------
     >>> import gswitch
     >>> sw = gswitch.Switch(mass=0.067e-3, stiffness=48.0, gap=0.53e-3)
-    >>> round(critical_peak(sw, 1e-3, duration=2e-3) / gswitch.G, 1)
-    65.3
+    >>> round(critical_peak(sw, 1e-3, duration=2e-3) / gswitch.G, 1)   # [g]
+    76.5
     """
     rtol = _check_rtol(rtol)
     b0, b1 = _check_bounds("bounds", bounds, DEFAULT_PEAK_BOUNDS, "m/s^2", positive=False)

@@ -140,14 +140,17 @@ if HAVE_NUMBA:
         return f, fd, fdd
 
     @jit
-    def _efun(kind, P, tau, d, K, Cc):
-        """Event function value and two derivatives; events are up-crossings of zero."""
-        if kind == 4:  # release from the stop: net forcing per unit mass
-            return _forcing(P, tau)
+    def _state(P, tau):
+        """Displacement, velocity, acceleration, jerk, snap and the forcing at ``tau``."""
         u, v, a = _eval(P, tau)
         f, fd, fdd = _forcing(P, tau)
         j = fd - 2.0 * P[0] * a - P[1] * v
         sn = fdd - 2.0 * P[0] * j - P[1] * a
+        return u, v, a, j, sn, f, fd, fdd
+
+    @jit
+    def _pick(kind, u, v, a, j, sn, f, fd, fdd, d, K, Cc):
+        """Event function value and two derivatives; events are up-crossings of zero."""
         if kind == 0:  # reach the gap
             return u - d, v, a
         if kind == 1:  # leave the gap region
@@ -156,6 +159,8 @@ if HAVE_NUMBA:
             return -v, -a, -j
         if kind == 3:  # back stop
             return -u, -v, -a
+        if kind == 4:  # release from the stop: net forcing per unit mass
+            return f, fd, fdd
         if kind == 5:  # KV force falls to zero
             return -(K * (u - d) + Cc * v), -(K * v + Cc * a), -(K * a + Cc * j)
         if kind == 6:  # KV force peak
@@ -164,6 +169,13 @@ if HAVE_NUMBA:
         if u <= d:
             return -1.0, 0.0, 0.0
         return K * (u - d) + Cc * v, K * v + Cc * a, K * a + Cc * j
+
+    @jit
+    def _efun(kind, P, tau, d, K, Cc):
+        if kind == 4:
+            return _forcing(P, tau)
+        u, v, a, j, sn, f, fd, fdd = _state(P, tau)
+        return _pick(kind, u, v, a, j, sn, f, fd, fdd, d, K, Cc)
 
     @jit
     def _newton(kind, deriv, P, lo, hi, flo, fhi, d, K, Cc):
@@ -208,8 +220,9 @@ if HAVE_NUMBA:
         pa = np.empty(8)
         fb = np.empty(8)
         pb = np.empty(8)
+        u, v, a, j, sn, f, fd, fdd = _state(P, tau0)
         for q in range(nk):
-            f0, f1, _ = _efun(kinds[q], P, tau0, d, K, Cc)
+            f0, f1, _ = _pick(kinds[q], u, v, a, j, sn, f, fd, fdd, d, K, Cc)
             fa[q] = f0
             pa[q] = f1
         ta = tau0
@@ -218,9 +231,10 @@ if HAVE_NUMBA:
             tb = tau0 + span * s / _SUB
             best = np.inf
             bk = -1
+            u, v, a, j, sn, f, fd, fdd = _state(P, tb)
             for q in range(nk):
                 kq = kinds[q]
-                f0, f1, _ = _efun(kq, P, tb, d, K, Cc)
+                f0, f1, _ = _pick(kq, u, v, a, j, sn, f, fd, fdd, d, K, Cc)
                 fb[q] = f0
                 pb[q] = f1
                 r = np.inf

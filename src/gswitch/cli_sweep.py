@@ -1,0 +1,219 @@
+"""``gswitch sweep`` and ``gswitch critical``: grids and critical thresholds from the command line.
+
+Lists of quantities are written ``200g,250g,300g`` or as an inclusive range ``200g:400g:50g``.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from .cli import add_switch_arguments, emit_json, switch_from_args, time_arg
+from .errors import InputError
+from .units import format_quantity, parse_quantity
+
+__all__ = ["add_commands", "parse_list"]
+
+_AXES = {
+    # option: (axis name, dimension)
+    "peaks": ("peak", "acceleration"),
+    "widths": ("width", "time"),
+    "stiffnesses": ("stiffness", "stiffness"),
+    "gaps": ("gap", "length"),
+    "masses": ("mass", "mass"),
+    "preloads": ("preload", "force"),
+    "gains": ("gain", "dimensionless"),
+    "damping_ratios": ("damping_ratio", "dimensionless"),
+}
+
+
+def parse_list(text: str, dimension: str, field: str) -> np.ndarray:
+    """A list of quantities ``a,b,c`` or an inclusive range ``start:stop:step``, in SI.
+
+    Parameters
+    ----------
+    text : str
+        The option's text, e.g. ``"100us:1000us:100us"`` or ``"48N/m,68N/m,88N/m"``.
+    dimension : str
+        Dimension name understood by :func:`gswitch.units.parse_quantity`.
+    field : str
+        Option name used in error messages.
+
+    Returns
+    -------
+    ndarray
+        The values [SI].
+
+    Examples
+    --------
+    >>> parse_list("100us:300us:100us", "time", "--widths").round(9).tolist()
+    [0.0001, 0.0002, 0.0003]
+    """
+    text = str(text).strip()
+    if not text:
+        raise InputError(f"{field}: empty list")
+    if ":" in text:
+        parts = text.split(":")
+        if len(parts) != 3:
+            raise InputError(f"{field}: a range is start:stop:step; got {text!r}")
+        a, b, s = (parse_quantity(p, dimension, field) for p in parts)
+        if s <= 0 or b < a:
+            raise InputError(f"{field}: a range needs step > 0 and stop >= start; got {text!r}")
+        n = int(np.floor((b - a) / s * (1 + 1e-12))) + 1
+        if n > 1_000_000:
+            raise InputError(f"{field}: the range {text!r} has {n} values (at most 1e6)")
+        return a + s * np.arange(n)
+    vals = [parse_quantity(p, dimension, field) for p in text.split(",") if p.strip()]
+    if not vals:
+        raise InputError(f"{field}: empty list")
+    return np.asarray(vals, dtype=float)
+
+
+def _shape(args):
+    from .pulses import get_shape
+
+    return get_shape(args.shape)
+
+
+def _client(args):
+    return getattr(args, "scheduler", None) or None
+
+
+def _add_sweep(p: argparse.ArgumentParser) -> None:
+    add_switch_arguments(p)
+    g = p.add_argument_group("grid (lists a,b,c or ranges start:stop:step, with units)")
+    for opt, (axis, dim) in _AXES.items():
+        g.add_argument(f"--{opt.replace('_', '-')}", dest=opt, metavar="LIST",
+                       help=f"values of {axis} ({dim})")
+    p.add_argument("--shape", default="half-sine", help="pulse shape (default half-sine)")
+    p.add_argument("--duration", metavar="T", help="observation window, e.g. 2ms "
+                   "(default: the whole response)")
+    p.add_argument("--out", metavar="FILE", help="write the grid: .nc (netCDF) or .csv")
+    p.add_argument("--store", metavar="DIR", help="save each finished chunk in DIR")
+    p.add_argument("--resume", action="store_true", help="reuse finished chunks in --store")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler, e.g. tcp://host:8786")
+    p.add_argument("--json", action="store_true", help="print the grid as JSON")
+
+
+def _run_sweep(args) -> int:
+    from .sweep import sweep, to_csv, to_netcdf
+
+    switch = switch_from_args(args)
+    axes = {}
+    for opt, (axis, dim) in _AXES.items():
+        text = getattr(args, opt, None)
+        if text is not None:
+            axes[axis] = parse_list(text, dim, f"--{opt.replace('_', '-')}")
+    for need in ("peak", "width"):
+        if need not in axes:
+            raise InputError(f"--{need}s is required, e.g. --{need}s "
+                             + ("200g:400g:50g" if need == "peak" else "100us:1000us:100us"))
+    if args.resume and not args.store:
+        raise InputError("--resume needs --store DIR")
+    ds = sweep(switch, _shape(args), time_arg(args, "duration"), store=args.store,
+               resume=args.resume, client=_client(args), **axes)
+    if args.out:
+        out = Path(args.out)
+        if out.suffix == ".nc":
+            to_netcdf(ds, out)
+        elif out.suffix == ".csv":
+            to_csv(ds, out)
+        else:
+            raise InputError(f"--out: {args.out!r} must end in .nc or .csv")
+    if args.json:
+        emit_json({
+            "dims": list(ds["closed"].dims),
+            "coords": {d: ds[d].values for d in ds["closed"].dims},
+            **{v: ds[v].values for v in ("closed", "closure_time", "max_displacement",
+                                         "time_of_max", "bounces", "status")},
+        })
+        return 0
+    closed = ds["closed"]
+    print(f"{int(closed.sum())} of {closed.size} cases close "
+          f"({', '.join(f'{d}: {ds.sizes[d]}' for d in closed.dims)})")
+    if set(closed.dims) == {"peak", "width"}:
+        c = closed.transpose("peak", "width")
+        head = "peak \\ width " + " ".join(f"{w * 1e6:6.0f}" for w in c["width"].values)
+        print(head + "  [us]")
+        for pk, row in zip(c["peak"].values, c.values, strict=True):
+            print(f"{format_quantity(pk, 'acceleration').split(' (')[0]:>13} "
+                  + " ".join(f"{'#' if x else '.':>6}" for x in row))
+    if args.out:
+        print(f"written: {args.out}")
+    return 0
+
+
+def _add_critical(p: argparse.ArgumentParser) -> None:
+    add_switch_arguments(p)
+    p.add_argument("--shape", default="half-sine", help="pulse shape (default half-sine)")
+    p.add_argument("--width", metavar="T0", help="one pulse width: the critical peak")
+    p.add_argument("--widths", metavar="LIST", help="widths: the critical curve, e.g. "
+                   "100us:1000us:50us")
+    p.add_argument("--peak", metavar="A0", help="one peak: the critical (shortest) width")
+    p.add_argument("--peaks", metavar="LIST", help="with --widths: the grid critical overload")
+    p.add_argument("--duration", metavar="T", help="observation window (default: whole response)")
+    p.add_argument("--rtol", type=float, default=1e-4, help="relative tolerance (default 1e-4)")
+    p.add_argument("--plot", metavar="FILE.png", help="draw the critical curve")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+
+
+def _run_critical(args) -> int:
+    from . import thresholds
+
+    switch = switch_from_args(args)
+    shape = _shape(args)
+    duration = time_arg(args, "duration")
+    if not 0 < args.rtol < 0.1:
+        raise InputError(f"--rtol must be in (0, 0.1); got {args.rtol}")
+    given = [o for o in ("width", "widths", "peak") if getattr(args, o, None)]
+    if len(given) != 1:
+        raise InputError("give exactly one of --width, --widths or --peak")
+    if args.peak:
+        peak = parse_quantity(args.peak, "acceleration", "--peak")
+        w = thresholds.critical_width(switch, peak, shape, duration, rtol=args.rtol)
+        out = {"peak": peak, "critical_width": float(w)}
+        if args.json:
+            emit_json(out)
+        else:
+            txt = "none within bounds" if np.isnan(w) else format_quantity(float(w), "time")
+            print(f"critical width at {format_quantity(peak, 'acceleration')}: {txt}")
+        return 0
+    if args.width:
+        width = time_arg(args, "width")
+        c = thresholds.critical_peak(switch, width, shape, duration, rtol=args.rtol)
+        if args.json:
+            emit_json({"width": width, "critical_peak": float(c),
+                       "critical_peak_g": float(c) / 9.80665})
+        else:
+            print(f"critical peak at {format_quantity(width, 'time')}: "
+                  f"{format_quantity(float(c), 'acceleration')}")
+        return 0
+    widths = parse_list(args.widths, "time", "--widths")
+    curve = thresholds.critical_curve(switch, widths, shape, duration, rtol=args.rtol)
+    peaks = parse_list(args.peaks, "acceleration", "--peaks") if args.peaks else None
+    overload = thresholds.critical_overload(switch, widths, peaks, shape, duration,
+                                            rtol=args.rtol)
+    if args.plot:
+        from . import plots
+
+        ax = plots.plot_critical_curves({switch.name or "switch": curve})
+        ax.figure.savefig(args.plot, dpi=120)
+    if args.json:
+        emit_json({"width": widths, "critical_peak": curve.values,
+                   "critical_overload": float(overload)})
+        return 0
+    print("   width   critical peak")
+    for w, c in zip(widths, curve.values, strict=True):
+        print(f"{format_quantity(w, 'time'):>8}   {format_quantity(float(c), 'acceleration')}")
+    print(f"critical overload over these widths: {format_quantity(float(overload), 'acceleration')}"
+          + (" (on the given peak grid)" if peaks is not None else ""))
+    return 0
+
+
+def add_commands(register) -> None:
+    """Register ``sweep`` and ``critical``."""
+    register("sweep", "simulate a grid of pulses and designs", _add_sweep, _run_sweep)
+    register("critical", "critical peak, width, curve or overload", _add_critical,
+             _run_critical)

@@ -1,0 +1,120 @@
+"""Tests of the ``gswitch design`` and ``gswitch reliability`` commands (gswitch.cli_design)."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from gswitch import G, cli
+from gswitch.cli_design import load_requirements
+from gswitch.errors import InputError
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "requirements-pf1.toml"
+
+
+@pytest.fixture(autouse=True)
+def design_commands(monkeypatch):
+    if "gswitch.cli_design" not in cli.COMMAND_MODULES:
+        monkeypatch.setattr(cli, "COMMAND_MODULES", [*cli.COMMAND_MODULES, "gswitch.cli_design"])
+
+
+def run(capsys, *argv):
+    status = cli.main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+def test_example_file_describes_pf1_with_its_three_springs():
+    spec = load_requirements(EXAMPLE)
+    assert spec.switch.mass == pytest.approx(0.067e-3)  # 0.067 g, Cui et al. Section 3
+    assert spec.switch.gap.mean == pytest.approx(0.53e-3)
+    assert spec.design["stiffness@candidates"] == [48.0, 68.0, 88.0]
+    kinds = [r.kind for r in spec.requirements]
+    assert kinds[0] == "must_fire" and kinds.count("must_not_fire") == 3
+    fire = spec.requirements[0].pulse
+    assert (fire.peak, fire.width) == (pytest.approx(400 * G), pytest.approx(600e-6))
+    drop = spec.requirements[1].pulse  # 1.5 m: v = 5.42 m/s, pi v / (2 * 100 us)
+    assert drop.peak == pytest.approx(3.141592653589793 * (2 * G * 1.5) ** 0.5 / 2e-4, rel=1e-12)
+
+
+def test_design_runs_on_the_pf1_example(capsys, tmp_path):
+    status, out, err = run(capsys, "design", EXAMPLE, "--json", "--out", tmp_path)
+    assert status == 0, err
+    data = json.loads(out)
+    assert [row["stiffness"] for row in data["candidates"]] == [48.0, 68.0, 88.0]
+    (fr,) = data["feasible_ranges"]
+    assert fr["parameter"] == "stiffness" and fr["bounds"] == [10.0, 200.0]
+    fire = fr["requirement_intervals"]["target impact 400 g, 600 us"]
+    assert fire[0][0] == 10.0 and 10.0 < fire[0][1] < 48.0  # only softer springs fire
+    sel = data["selection"]
+    assert sel["worst_margin"] == pytest.approx(min(sel["margins"].values()))
+    assert (tmp_path / "design.html").is_file() and (tmp_path / "feasibility.png").is_file()
+    status, text, _ = run(capsys, "design", EXAMPLE, "--parameter", "preload", "--bounds",
+                          "0.01N", "0.3N", "--n-grid", "16")
+    assert status == 0 and "feasible preload" in text and "best design: preload" in text
+
+
+def test_reliability_runs_on_the_pf1_example(capsys, tmp_path):
+    status, out, err = run(capsys, "reliability", EXAMPLE, "--n", 400, "--seed", 1,
+                           "--scatter-n", 40, "--workers", 1, "--json", "--out", tmp_path,
+                           "--store", tmp_path / "store")
+    assert status == 0, err
+    data = json.loads(out)
+    assert data["n"] == 400 and data["tolerances"] == ["stiffness", "gap", "preload"]
+    for r in data["requirements"]:
+        assert r["low"] <= r["probability"] <= r["high"]
+    assert data["sensitivity"]["ranking"][0]["field"] == "preload"  # dominant at 600 us
+    assert (tmp_path / "reliability.html").is_file()
+    status2, out2, _ = run(capsys, "reliability", EXAMPLE, "--n", 400, "--seed", 1,
+                           "--scatter-n", 40, "--workers", 1, "--json", "--store",
+                           tmp_path / "store", "--resume")
+    again = json.loads(out2)
+    assert status2 == 0 and again["requirements"] == data["requirements"]  # from the store
+
+
+BASE = """
+[switch]
+mass = "0.067g"
+stiffness = "48N/m"
+gap = "0.53mm"
+
+[[must_fire]]
+name = "a"
+peak = "400g"
+width = "600us"
+"""
+
+
+@pytest.mark.parametrize(
+    ("extra", "entry", "reason"),
+    [
+        ('\n[[must_fire]]\nname = "b"\npeak = "400m"\nwidth = "1ms"\n', "must_fire[2].peak",
+         "not an acceleration"),
+        ('\n[[must_not_fire]]\npeek = "10g"\nwidth = "1ms"\n', "must_not_fire[1].peek",
+         "unknown key"),
+        ('\n[[must_not_fire]]\npeak = "10g"\n', "must_not_fire[1].width", "missing"),
+        ('\n[design]\nparameter = "width"\nbounds = ["1ms", "2ms"]\n', "design",
+         "cannot be a design parameter"),
+        ('\n[[must_not_fire]]\ndrop = {height = "1.5m"}\n', "must_not_fire[1].drop.width",
+         "missing"),
+    ],
+)
+def test_a_mistake_names_the_file_the_entry_and_the_reason(capsys, tmp_path, extra, entry,
+                                                           reason):
+    path = tmp_path / "bad.toml"
+    path.write_text(BASE + extra)
+    status, _, err = run(capsys, "design", path, "--parameter", "stiffness", "--bounds",
+                         "20N/m", "200N/m")
+    assert status == 2
+    assert err.startswith("gswitch: error: ") and err.count("\n") == 1
+    assert str(path) in err and entry in err and reason in err
+
+
+def test_unit_errors_in_the_switch_table_name_the_field(tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text(BASE.replace('gap = "0.53mm"', 'gap = {dist = "normal", mean = "0.53mm"}'))
+    with pytest.raises(InputError, match=r"bad.toml: switch.gap.std: missing"):
+        load_requirements(path)
+    path.write_text(BASE.replace('"48N/m"', "48"))
+    with pytest.raises(InputError, match=r"switch.stiffness: 48 has no unit"):
+        load_requirements(path)

@@ -1,0 +1,74 @@
+"""``gswitch sweep`` and ``gswitch critical`` from the command line."""
+
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import gswitch
+from gswitch import cli, theory
+from gswitch.cli_sweep import parse_list
+from gswitch.errors import InputError
+from gswitch.pulses import HalfSine
+
+PF1 = ["--mass", "0.067g", "--stiffness", "48N/m", "--gap", "0.53mm"]
+
+
+@pytest.fixture(autouse=True)
+def _commands(monkeypatch):
+    monkeypatch.setattr(cli, "COMMAND_MODULES", ["gswitch.cli", "gswitch.cli_sweep"])
+
+
+def test_parse_list_range_is_inclusive_and_in_si():
+    np.testing.assert_allclose(parse_list("200g:400g:50g", "acceleration", "--peaks"),
+                               np.arange(200, 401, 50) * gswitch.G, rtol=1e-15)
+    np.testing.assert_allclose(parse_list("48N/m,68N/m", "stiffness", "--s"), [48, 68])
+
+
+@pytest.mark.parametrize("text", ["", "1ms:0.5ms:0.1ms", "1ms:2ms", "1ms:2ms:0ms"])
+def test_parse_list_rejects_bad_lists(text):
+    with pytest.raises(InputError, match="--widths"):
+        parse_list(text, "time", "--widths")
+
+
+def test_cli_sweep_json_matches_theory(capsys):
+    code = cli.main(["sweep", *PF1, "--peaks", "200g,300g", "--widths", "500us,1ms",
+                     "--duration", "2ms", "--json"])
+    assert code == 0
+    out = json.loads(capsys.readouterr().out)
+    sw = gswitch.Switch(mass=0.067e-3, stiffness=48.0, gap=0.53e-3)
+    peaks = np.array(out["coords"]["peak"])[:, None]
+    widths = np.array(out["coords"]["width"])[None, :]
+    exact = theory.peak(sw, HalfSine(peaks, widths), duration=2e-3).displacement
+    # the same closed form through two front ends: rounding only
+    np.testing.assert_allclose(out["max_displacement"], exact, rtol=1e-12)
+
+
+def test_cli_sweep_writes_netcdf(tmp_path, capsys):
+    out = tmp_path / "grid.nc"
+    assert cli.main(["sweep", *PF1, "--peaks", "200g:400g:100g", "--widths",
+                     "100us:300us:100us", "--out", str(out)]) == 0
+    ds = xr.open_dataset(out, engine="scipy")
+    assert dict(ds.sizes) == {"peak": 3, "width": 3}
+    assert "written" in capsys.readouterr().out
+
+
+def test_cli_critical_single_width_is_exact_for_linear_model(capsys):
+    assert cli.main(["critical", *PF1, "--width", "500us", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    sw = gswitch.Switch(mass=0.067e-3, stiffness=48.0, gap=0.53e-3)
+    dm = theory.peak(sw, HalfSine(1.0, 500e-6)).displacement
+    # linear model: the critical peak is gap/dm(unit peak), exact to rounding
+    assert out["critical_peak"] == pytest.approx(0.53e-3 / dm, rel=1e-9)
+
+
+def test_cli_critical_requires_exactly_one_target(capsys):
+    assert cli.main(["critical", *PF1]) == 2
+    err = capsys.readouterr().err
+    assert "exactly one of --width" in err and "Traceback" not in err
+
+
+def test_cli_sweep_requires_peaks(capsys):
+    assert cli.main(["sweep", *PF1, "--widths", "1ms"]) == 2
+    assert "--peaks is required" in capsys.readouterr().err
