@@ -3,7 +3,11 @@
 A small curated API; everything is SI inside (kg, m, s, N, m/s^2). See the README.
 """
 
+__version__ = "0.1.0"  # first: submodules record it in their outputs
+
 from .contact import Flores, HuntCrossley, Impact, KelvinVoigt, LankaraniNikravesh
+from .design import MustFire, MustNotFire, drop_pulse, feasible_range, margin, select
+from .distributions import LogNormal, Normal, Uniform
 from .errors import InputError
 from .pulses import (
     G,
@@ -16,9 +20,18 @@ from .pulses import (
     Trapezoid,
     Triangle,
 )
+from .reliability import fire_probability, reliability, sensitivity, threshold_scatter
 from .simulate import Response, simulate
+from .sweep import sweep
 from .switch import Switch
 from .theory import peak, response, shock_spectrum
+from .thresholds import (
+    critical_curve,
+    critical_overload,
+    critical_peak,
+    critical_width,
+    phase_map,
+)
 
 __all__ = [
     "G",
@@ -42,5 +55,23 @@ __all__ = [
     "response",
     "peak",
     "shock_spectrum",
+    "sweep",
+    "critical_peak",
+    "critical_width",
+    "critical_curve",
+    "critical_overload",
+    "phase_map",
+    "MustFire",
+    "MustNotFire",
+    "drop_pulse",
+    "margin",
+    "feasible_range",
+    "select",
+    "Normal",
+    "Uniform",
+    "LogNormal",
+    "fire_probability",
+    "reliability",
+    "threshold_scatter",
+    "sensitivity",
 ]
-__version__ = "0.1.0"

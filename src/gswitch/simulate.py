@@ -102,7 +102,7 @@ class Response:
         return out
 
     def plot(self, ax=None, **kwargs):
-        """Displacement history with the gap line (delegates to :func:`gswitch.plots.plot_history`)."""
+        """Displacement history with the gap line (:func:`gswitch.plots.plot_history`)."""
         from . import plots
 
         return plots.plot_history(self, ax=ax, **kwargs)

@@ -111,7 +111,9 @@ class Switch:
                 check_array("Switch.damping", self.damping, unit="N s/m", nonnegative=True),
             )
         if self.back_stop is not None and not isinstance(self.back_stop, bool | np.bool_):
-            raise InputError(f"Switch.back_stop must be True, False or None; got {self.back_stop!r}")
+            raise InputError(
+                f"Switch.back_stop must be True, False or None; got {self.back_stop!r}"
+            )
         if self.contact is not None and not isinstance(self.contact, ContactLaw):
             raise InputError(
                 f"Switch.contact must be a contact law (gswitch.Impact, KelvinVoigt, ...) or None;"

@@ -609,7 +609,6 @@ class _Engine:
             hs = np.minimum(np.minimum(h[s], hmax), tend[s] - ts)
             hs = np.maximum(hs, 1e-300)
             k1, P1 = rhs(ts, us, vs, s)
-            y = (us, vs)
             ks_u = []
             ks_v = []
             ku, kv = vs, k1
