@@ -69,7 +69,30 @@ def test_jit_records_the_same_history_as_numpy_engine():
     np.testing.assert_allclose(a["contact_force"], b["contact_force"], rtol=1e-9, atol=1e-12)
 
 
-def test_jit_declines_nonlinear_contact():
-    sw = gswitch.Switch(mass=1e-4, stiffness=50.0, gap=1e-3, contact=gswitch.Impact())
-    inp, _ = prepare(sw, HalfSine(300 * G, 5e-4), 2e-3)
-    assert not jit.supports(inp)
+@pytest.mark.parametrize(
+    "law",
+    [gswitch.Impact(), gswitch.HuntCrossley(1e9, 0.7), gswitch.LankaraniNikravesh(1e9, 0.9),
+     gswitch.Flores(1e9, 0.5)],
+    ids=["impact", "hunt-crossley", "lankarani-nikravesh", "flores"],
+)
+@pytest.mark.parametrize("duration", [2e-3, None], ids=["2ms", "whole"])
+def test_jit_nonlinear_contact_agrees_with_numpy_engine(law, duration):
+    rng = np.random.default_rng(7)
+    n = 60
+    sw = gswitch.Switch(mass=0.067e-3, stiffness=rng.uniform(40, 100, n), gap=0.53e-3,
+                        preload=rng.uniform(0, 0.05, n), contact=law)
+    pulse = HalfSine(rng.uniform(200, 400, n) * G, rng.uniform(1e-4, 1e-3, n))
+    inp, _ = prepare(sw, pulse, duration)
+    assert jit.supports(inp)
+    a = core.run(inp)
+    b = jit.run(inp)
+    np.testing.assert_array_equal(a["closed"], b["closed"])
+    np.testing.assert_array_equal(a["n_contacts"], b["n_contacts"])
+    # the same Dormand-Prince steps and step control in both: agreement far below the
+    # integration tolerance (measured ~1e-12 s, ~1e-18 m)
+    k = a["contact_off"].shape[1]
+    np.testing.assert_allclose(a["contact_off"], b["contact_off"][:, :k], rtol=0, atol=1e-10)
+    np.testing.assert_allclose(a["max_displacement"], b["max_displacement"], rtol=0, atol=1e-14)
+    # both sample the force at 8 points per step: peaks agree to the sampling (~1e-6)
+    np.testing.assert_allclose(a["peak_contact_force"], b["peak_contact_force"], rtol=1e-4)
+    assert (b["status"] == 0).all()

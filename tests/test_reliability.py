@@ -1,17 +1,21 @@
 """Tests of gswitch.reliability: Monte Carlo fire probability, backends, resume, scatter."""
 
+import importlib
+
 import numpy as np
 import pytest
 from scipy.special import ndtr, ndtri
 
 from gswitch import G, Switch
-from gswitch import reliability as rel
 from gswitch.design import MustFire, MustNotFire
 from gswitch.distributions import Normal, sample_fields
 from gswitch.errors import InputError
 from gswitch.parallel import chunk_seed
 from gswitch.pulses import HalfSine
 from gswitch.theory import peak
+
+# the module (gswitch.reliability, the attribute, is the re-exported function)
+rel = importlib.import_module("gswitch.reliability")
 
 PULSE = HalfSine(100 * G, 600e-6)
 SIGMA = 0.01e-3  # gap tolerance [m]

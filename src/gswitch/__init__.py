@@ -20,7 +20,7 @@ from .pulses import (
     Trapezoid,
     Triangle,
 )
-from .reliability import fire_probability, reliability, sensitivity, threshold_scatter
+from .reliability import fire_probability, sensitivity, threshold_scatter
 from .simulate import Response, simulate
 from .sweep import sweep
 from .switch import Switch
@@ -71,7 +71,6 @@ __all__ = [
     "Uniform",
     "LogNormal",
     "fire_probability",
-    "reliability",
     "threshold_scatter",
     "sensitivity",
 ]

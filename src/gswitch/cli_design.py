@@ -792,6 +792,7 @@ def _design_outputs(out: Path, spec, switch, ranges, selection, candidate_rows) 
         if selection.feasible.ndim == 1:
             ax.set_yticks(np.arange(len(labels) + 1), [*labels, "all"])
             ax.set_ylabel("")
+        fig.tight_layout()
         paths = plots.save(fig, out / "feasibility")
         written["figures"] = [str(p) for p in paths]
         report.add_heading("Feasibility")
@@ -841,8 +842,12 @@ def _open_client(address: str):
 
 
 def _reliability_run(args: argparse.Namespace) -> int:
-    from . import reliability as rel
+    import importlib
+
     from .parallel import RunInterrupted
+
+    # the module, not the function gswitch.reliability that the package re-exports
+    rel = importlib.import_module("gswitch.reliability")
 
     spec = load_requirements(args.requirements)
     opts = dict(spec.reliability)
@@ -1008,6 +1013,7 @@ def _reliability_outputs(out: Path, spec, result, scatter) -> dict:
             ax.set_xlabel("Critical peak [g]")
             ax.set_ylabel("Sampled switches")
             ax.legend(fontsize="small")
+            fig.tight_layout()
             paths = plots.save(fig, out / "threshold_scatter")
             written["figures"] = [str(p) for p in paths]
             report.add_heading("Threshold scatter")

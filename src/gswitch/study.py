@@ -386,7 +386,8 @@ def _switch_variant(where, raw, grid, theory, study) -> Variant:
     _unknown(where, "[switch].", table, allowed)
     for k in ("mass", "stiffness", "gap"):
         if k not in table:
-            raise _err(where, f"[switch].{k}", f"missing (e.g. {k} = \"{_EXAMPLE[_SWITCH_KEYS[k]]}\")")
+            example = _EXAMPLE[_SWITCH_KEYS[k]]
+            raise _err(where, f"[switch].{k}", f"missing (e.g. {k} = \"{example}\")")
     if "damping" in table and "damping_ratio" in table:
         raise _err(where, "[switch].damping", "give damping or damping_ratio, not both")
     values = {k: _quantity(where, f"[switch].{k}", table[k], _SWITCH_KEYS[k])
@@ -525,7 +526,7 @@ def _run_variant(spec: StudySpec, v: Variant) -> tuple[xr.Dataset, dict[str, Any
         pk = th.peak(lin, pulse, duration=spec.duration)
         th_dm, th_tr = np.asarray(pk.displacement), np.asarray(pk.time)
         th_closed = th_dm >= np.asarray(lin.gap)
-        th_tc = np.full(th_dm.shape, np.nan)
+        th_tc = np.asarray(simulate(lin, pulse, spec.duration, record=False).closure_time)
         horizon = np.asarray(r.horizon)
         t_th = np.linspace(0.0, float(np.max(horizon)), _N_SAMPLES)
         u_th = th.response(lin, pulse, t_th)
@@ -629,7 +630,7 @@ def run_study(spec: StudySpec | str | Path | None = None,
     comparisons: dict[str, pd.DataFrame] = {}
     if spec.paper == "cui2025":
         t0 = time.perf_counter()
-        comparisons = _paper_comparisons(spec)
+        comparisons = _paper_comparisons(spec, datasets)
         timings["paper comparisons"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
@@ -661,35 +662,61 @@ def _pk(label: str) -> float:
     return float(m.group(1)) if m else float("nan")
 
 
-def _paper_comparisons(spec: StudySpec) -> dict[str, pd.DataFrame]:
+def _on_paper_grid(spec: StudySpec) -> bool:
+    from . import paperdata
+
+    p = paperdata.load()
+    return (spec.peaks.shape == (len(p.peaks),) and np.allclose(spec.peaks, p.peaks)
+            and spec.widths.shape == (len(p.widths),) and np.allclose(spec.widths, p.widths)
+            and spec.duration is not None and np.isclose(spec.duration, p.duration)
+            and spec.shape.kind == "half-sine")
+
+
+def _paper_comparisons(spec: StudySpec, datasets: dict[str, xr.Dataset]
+                       ) -> dict[str, pd.DataFrame]:
+    """Tables 1-2, critical overloads and Section 4.2 statements for every PF-1 variant.
+
+    On the paper's grid every number comes from the study's own batches (the table cells are
+    grid points); the boundary-fitted preset is added for the closure statements (one
+    contact-free grid batch and one critical-curve search).
+    """
     from . import paperdata, presets
     from . import theory as th
     from .studies import cui2025 as cui
+    from .thresholds import critical_peak
 
     p = paperdata.load()
+    on_grid = _on_paper_grid(spec)
     tables, crit, closure = [], [], []
-    variants = {v.label: (v.designs, v.theory) for v in spec.variants}
-    if "boundaries" not in variants:  # closure statements: also the boundary-fitted preset
-        variants["boundaries"] = ({f"K = {k:g} N/m": presets.get(f"pf1-k{int(k)}-boundaries")
-                                   for k in p.stiffnesses}, "contact-free")
-    for label, (designs, theory) in variants.items():
-        by_k = {_pk(k): s for k, s in designs.items()}
+    variants = [(v.label, v.designs, v.theory, datasets[v.label]) for v in spec.variants]
+    if "boundaries" not in {v.label for v in spec.variants}:
+        variants.append(("boundaries", {f"K = {k:g} N/m": presets.get(
+            f"pf1-k{int(k)}-boundaries") for k in p.stiffnesses}, "contact-free", None))
+    for label, designs, theory, ds in variants:
+        by_k = {_pk(k): (i, s) for i, (k, s) in enumerate(designs.items())}
         if not all(k in by_k for k in p.stiffnesses):
             continue
-        sws = {k: by_k[k] for k in p.stiffnesses}
-        if label in {v.label for v in spec.variants} and 48.0 in by_k:
-            s48 = by_k[48.0]
-            theo = th.linear_switch(s48) if theory == "linear" else s48
-            tc = cui.table_comparison(theo, s48)
-            tc.insert(0, "variant", label)
-            tables.append(tc)
-        closed = cui.closure_grid(sws)
+        order = [by_k[k][0] for k in p.stiffnesses]
+        sws = {k: by_k[k][1] for k in p.stiffnesses}
+        if ds is not None and on_grid:
+            closed = np.asarray(ds["closed"].values)[order]
+            curves = np.asarray(ds["critical_peak"].values)[order]
+            tab = _tables_from(ds.isel(design=order[0]), p)
+        else:
+            closed = cui.closure_grid(sws)
+            curves = np.asarray(critical_peak(
+                _stack(sws_labelled(sws), 1), spec.critical_widths[None, :], duration=p.duration,
+                rtol=1e-6), float)
+            tab = None
+            if ds is not None:
+                s48 = sws[48.0]
+                tab = cui.table_comparison(th.linear_switch(s48) if theory == "linear" else s48,
+                                           s48)
+        if tab is not None:
+            tab.insert(0, "variant", label)
+            tables.append(tab)
         grid_c = cui.critical_overload_on_grid(closed)
-        widths = np.array(p.widths)
-        from .thresholds import critical_overload
-
-        cont = np.atleast_1d(critical_overload(_stack(sws_labelled(sws), 0), widths,
-                                               duration=p.duration))
+        cont = np.nanmin(np.where(np.isfinite(curves), curves, np.nan), axis=-1)
         for i, k in enumerate(p.stiffnesses):
             crit.append(dict(variant=label, stiffness=k, published=p.critical_overload[k],
                              grid=grid_c[i], continuous=cont[i]))
@@ -699,6 +726,25 @@ def _paper_comparisons(spec: StudySpec) -> dict[str, pd.DataFrame]:
     return {"tables": pd.concat(tables, ignore_index=True) if tables else pd.DataFrame(),
             "critical": pd.DataFrame(crit),
             "closure": pd.concat(closure, ignore_index=True) if closure else pd.DataFrame()}
+
+
+def _tables_from(ds: xr.Dataset, p) -> pd.DataFrame:
+    """Tables 1-2 cells read from a K = 48 N/m grid dataset (theory and simulation)."""
+    rows = []
+    for c in p.tables:
+        cell = ds.sel(peak=c.peak, width=c.width, method="nearest")
+        pre = "theory_" if c.kind == "theory" else ""
+        closed = bool(cell[f"{pre}closed"])
+        if closed:
+            dm = p.gap
+            tc = float(cell[f"{pre}closure_time"])
+            tr = tc if np.isfinite(tc) else float("nan")
+        else:
+            dm, tr = float(cell[f"{pre}max_displacement"]), float(cell[f"{pre}time_of_max"])
+        rows.append(dict(table=c.table, peak=c.peak, width=c.width, kind=c.kind,
+                         dm_published=c.max_displacement, dm_computed=dm,
+                         tr_published=c.time_of_max, tr_computed=tr, closed=closed))
+    return pd.DataFrame(rows)
 
 
 def sws_labelled(sws: dict[float, Switch]) -> dict[str, Switch]:
@@ -755,106 +801,138 @@ def _summary(spec: StudySpec, datasets) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def _grid(plt, nrows, ncols, w, h, right=0.98, **kw):
+    """A figure of panels with a fixed layout (constrained layout is slow on many axes)."""
+    fig, axs = plt.subplots(nrows, ncols, figsize=(w * ncols, h * nrows), squeeze=False, **kw)
+    fig.subplots_adjust(left=0.45 / ncols / w * 2.2, right=right, bottom=0.5 / h / nrows * 1.4,
+                        top=1 - 0.45 / h / nrows, wspace=0.3, hspace=0.45)
+    return fig, axs
+
+
+_FIG_STATE: dict[str, Any] = {}  # inherited by forked figure workers
+
+
 def _figures(spec: StudySpec, datasets, hists, folder: Path) -> list[tuple[Path, str]]:
+    """Draw every figure (PNG + SVG); on 2+ cores the figures are split over 2 processes."""
+    import multiprocessing as mp
+    import os
+
     import matplotlib
 
     matplotlib.use("Agg")
+    jobs = [("pulses", None)]
+    for label in datasets:
+        jobs += [("tvs", label), ("families", label), ("dmtr", label), ("phase", label)]
+    jobs.append(("critical", None))
+    _FIG_STATE.update(spec=spec, datasets=datasets, hists=hists, folder=folder)
+    try:
+        workers = min(2, os.cpu_count() or 1)
+        if workers > 1 and "fork" in mp.get_all_start_methods():
+            with mp.get_context("fork").Pool(workers) as pool:
+                results = pool.map(_draw, jobs, chunksize=1)
+        else:
+            results = [_draw(j) for j in jobs]
+    finally:
+        _FIG_STATE.clear()
+    return [r for r in results if r is not None]
+
+
+def _draw(job: tuple[str, str | None]) -> tuple[Path, str] | None:
     import matplotlib.pyplot as plt
 
     from . import plots
 
-    out: list[tuple[Path, str]] = []
+    kind, label = job
+    spec: StudySpec = _FIG_STATE["spec"]
+    folder: Path = _FIG_STATE["folder"]
+    datasets = _FIG_STATE["datasets"]
 
     def save(fig, stem, caption):
         paths = plots.save(fig, folder / stem, ("png", "svg"), dpi=90)
         plt.close(fig)
-        out.append((paths[0], caption))
+        return paths[0], caption
 
-    # Fig. 6a: pulse shapes
-    fig, ax = plt.subplots(figsize=(6.4, 3.6), layout="constrained")
-    mid = spec.peaks[len(spec.peaks) // 2]
-    ws = spec.widths[:: max(1, len(spec.widths) // 5)]
-    plots.plot_pulses([spec.shape(peak=mid, width=w) for w in ws], ax=ax)
-    ax.set_title(f"Pulses ({spec.shape.kind}, peak {mid / G:.4g} g)")
-    save(fig, "fig06a_pulses", "Pulse shapes (cf. Cui et al. 2025, Fig. 6a).")
+    if kind == "pulses":  # Fig. 6a
+        fig, ax = plt.subplots(figsize=(6.4, 3.6))
+        fig.subplots_adjust(left=0.12, right=0.97, bottom=0.15, top=0.9)
+        mid = spec.peaks[len(spec.peaks) // 2]
+        ws = spec.widths[:: max(1, len(spec.widths) // 5)]
+        plots.plot_pulses([spec.shape(peak=mid, width=w) for w in ws], ax=ax)
+        ax.set_title(f"Pulses ({spec.shape.kind}, peak {mid / G:.4g} g)")
+        return save(fig, "fig06a_pulses", "Pulse shapes (cf. Cui et al. 2025, Fig. 6a).")
+    if kind == "critical":  # Fig. 10d
+        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        fig.subplots_adjust(left=0.12, right=0.97, bottom=0.12, top=0.95)
+        curves = {}
+        for lab, ds in datasets.items():
+            for d in range(ds.sizes["design"]):
+                curves[f"{lab}, {ds['design'].values[d]}"] = (
+                    ds["critical_peak"].isel(design=d).rename(critical_width="width"))
+        plots.plot_critical_curves(curves, ax=ax, markers=False)
+        return save(fig, "fig10d_critical_curves",
+                    "Critical curves of every design (cf. Fig. 10d).")
 
-    ip = sorted({0, len(spec.peaks) // 2, len(spec.peaks) - 1})
-    iw = sorted({(len(spec.widths) - 1) // 2, len(spec.widths) - 1})
-    for label, ds in datasets.items():
-        h = hists[label]
-        slug = _slug(label)
+    ds = datasets[label]
+    h = _FIG_STATE["hists"][label]
+    slug = _slug(label)
+    nd = ds.sizes["design"]
+    if kind == "tvs":  # Figs. 3-5: theory vs simulation, design 0
+        if h["t_sim"] is None or h["t_th"] is None or h["u_sim"] is None:
+            return None
+        ip = sorted({0, len(spec.peaks) // 2, len(spec.peaks) - 1})
+        iw = sorted({(len(spec.widths) - 1) // 2, len(spec.widths) - 1})
         gap0 = float(ds["gap"].values[0])
-        # Figs. 3-5: theory vs simulation, design 0
-        if h["t_sim"] is not None and h["t_th"] is not None and h["u_sim"] is not None:
-            fig, axs = plt.subplots(len(iw), len(ip), figsize=(3.3 * len(ip), 2.7 * len(iw)),
-                                    layout="constrained", squeeze=False)
-            for a, j in enumerate(iw):
-                for b, i in enumerate(ip):
-                    ax = axs[a, b]
-                    plots.plot_theory_vs_simulation(
-                        h["t_th"], np.asarray(h["u_th"])[0, i, j], np.asarray(h["u_sim"])[0, i, j],
-                        gap0, ax=ax, t_sim=h["t_sim"],
-                        labels=(f"theory ({ds.attrs['theory']})", "simulation"))
-                    ax.set_title(f"{spec.peaks[i] / G:.4g} g, {spec.widths[j] * 1e6:.4g} μs",
-                                 fontsize=9)
-                    if (a, b) != (0, 0):
-                        ax.get_legend().remove()
-            fig.suptitle(f"{label}, {ds['design'].values[0]}: theory vs simulation")
-            save(fig, f"fig03-05_theory_vs_simulation_{slug}",
-                 f"{label}: displacement histories, theory vs simulation, "
-                 f"{ds['design'].values[0]} (cf. Figs. 3-5).")
-        # Figs. 7-9 a-e: families over widths, one row per design, one column per peak
-        if h["u_sim"] is not None and h["t_sim"] is not None:
-            nd, npk = ds.sizes["design"], ds.sizes["peak"]
-            fig, axs = plt.subplots(nd, npk, figsize=(2.6 * npk, 2.3 * nd), sharex=True,
-                                    sharey=True, layout="constrained", squeeze=False)
-            for d in range(nd):
-                for i in range(npk):
-                    ax = axs[d, i]
-                    for j, c in enumerate(plt.cm.viridis(np.linspace(0, 0.9, ds.sizes["width"]))):
-                        ax.plot(h["t_sim"] * 1e6, np.asarray(h["u_sim"])[d, i, j] * 1e3,
-                                color=c, lw=0.8)
-                    ax.axhline(float(ds["gap"].values[d]) * 1e3, color="k", ls="--", lw=0.8)
-                    ax.set_title(f"{ds['design'].values[d]}, {spec.peaks[i] / G:.4g} g",
-                                 fontsize=8)
-                    if d == nd - 1:
-                        ax.set_xlabel("Time [μs]", fontsize=8)
-                    if i == 0:
-                        ax.set_ylabel("Displacement [mm]", fontsize=8)
-                    ax.tick_params(labelsize=7)
-            fig.suptitle(f"{label}: histories, widths {spec.widths.min() * 1e6:.4g}-"
-                         f"{spec.widths.max() * 1e6:.4g} μs (dark to light), dashed: gap")
-            save(fig, f"fig07-09_families_{slug}", f"{label}: displacement families "
-                 "(simulation), one panel per design and peak (cf. Figs. 7-9 a-e).")
-        # Figs. 7f-9f: dm and tr vs width
-        nd = ds.sizes["design"]
-        fig, axs = plt.subplots(1, nd, figsize=(4.6 * nd, 3.6), layout="constrained",
-                                squeeze=False)
+        fig, axs = _grid(plt, len(iw), len(ip), 3.3, 2.6)
+        for a, j in enumerate(iw):
+            for b, i in enumerate(ip):
+                ax = axs[a, b]
+                plots.plot_theory_vs_simulation(
+                    h["t_th"], np.asarray(h["u_th"])[0, i, j], np.asarray(h["u_sim"])[0, i, j],
+                    gap0, ax=ax, t_sim=h["t_sim"],
+                    labels=(f"theory ({ds.attrs['theory']})", "simulation"))
+                ax.set_title(f"{spec.peaks[i] / G:.4g} g, {spec.widths[j] * 1e6:.4g} μs",
+                             fontsize=9)
+                if (a, b) != (0, 0):
+                    ax.get_legend().remove()
+        fig.suptitle(f"{label}, {ds['design'].values[0]}: theory vs simulation")
+        return save(fig, f"fig03-05_theory_vs_simulation_{slug}",
+                    f"{label}: displacement histories, theory vs simulation, "
+                    f"{ds['design'].values[0]} (cf. Figs. 3-5).")
+    if kind == "families":  # Figs. 7-9 (c): all widths at the middle peak, one panel a design
+        if h["u_sim"] is None or h["t_sim"] is None:
+            return None
+        im = len(spec.peaks) // 2
+        fig, axs = _grid(plt, 1, nd, 3.6, 3.0, sharey=True)
+        colours = plt.cm.viridis(np.linspace(0, 0.9, ds.sizes["width"]))
+        for d in range(nd):
+            ax = axs[0, d]
+            for j, c in enumerate(colours):
+                ax.plot(h["t_sim"] * 1e6, np.asarray(h["u_sim"])[d, im, j] * 1e3, color=c,
+                        lw=0.9, label=f"{spec.widths[j] * 1e6:.4g} μs")
+            ax.axhline(float(ds["gap"].values[d]) * 1e3, color="k", ls="--", lw=0.8)
+            ax.set_title(f"{ds['design'].values[d]}, {spec.peaks[im] / G:.4g} g", fontsize=9)
+            ax.set_xlabel("Time [μs]")
+        axs[0, 0].set_ylabel("Displacement [mm]")
+        axs[0, -1].legend(fontsize=6, ncols=2)
+        return save(fig, f"fig07-09_families_{slug}", f"{label}: displacement histories "
+                    f"(simulation) at {spec.peaks[im] / G:.4g} g for every width, dashed: gap "
+                    "(cf. Figs. 7-9 c); every case is in the data files.")
+    if kind == "dmtr":  # Figs. 7f-9f
+        fig, axs = _grid(plt, 1, nd, 4.6, 3.4, right=0.9)
         for d in range(nd):
             plots.plot_peak_vs_width(ds[["max_displacement", "time_of_max"]].isel(design=d),
                                      ax=axs[0, d])
             axs[0, d].set_title(str(ds["design"].values[d]), fontsize=9)
-        save(fig, f"fig07f-09f_dm_tr_{slug}", f"{label}: max displacement dm and its time tr "
-             "vs pulse width, one line per peak (cf. Figs. 7f-9f).")
-        # Fig. 10a-c: phase maps with critical curves
-        fig, axs = plt.subplots(1, nd, figsize=(4.2 * nd, 3.5), layout="constrained",
-                                squeeze=False)
-        for d in range(nd):
-            cur = ds["critical_peak"].isel(design=d).rename(critical_width="width")
-            plots.plot_phase_map(ds["closed"].isel(design=d), ax=axs[0, d], critical=cur)
-            axs[0, d].set_title(str(ds["design"].values[d]), fontsize=9)
-        save(fig, f"fig10abc_phase_maps_{slug}", f"{label}: closed / open on the grid "
-             "(simulation) with the continuous critical curve (cf. Fig. 10a-c).")
-    # Fig. 10d: critical curves compared
-    fig, ax = plt.subplots(figsize=(6.4, 4.2), layout="constrained")
-    curves = {}
-    for label, ds in datasets.items():
-        for d in range(ds.sizes["design"]):
-            curves[f"{label}, {ds['design'].values[d]}"] = (
-                ds["critical_peak"].isel(design=d).rename(critical_width="width"))
-    plots.plot_critical_curves(curves, ax=ax, markers=False)
-    save(fig, "fig10d_critical_curves", "Critical curves of every design (cf. Fig. 10d).")
-    return out
+        return save(fig, f"fig07f-09f_dm_tr_{slug}", f"{label}: max displacement dm and its "
+                    "time tr vs pulse width, one line per peak (cf. Figs. 7f-9f).")
+    # Fig. 10a-c: phase maps with critical curves
+    fig, axs = _grid(plt, 1, nd, 4.0, 3.3)
+    for d in range(nd):
+        cur = ds["critical_peak"].isel(design=d).rename(critical_width="width")
+        plots.plot_phase_map(ds["closed"].isel(design=d), ax=axs[0, d], critical=cur)
+        axs[0, d].set_title(str(ds["design"].values[d]), fontsize=9)
+    return save(fig, f"fig10abc_phase_maps_{slug}", f"{label}: closed / open on the grid "
+                "(simulation) with the continuous critical curve (cf. Fig. 10a-c).")
 
 
 # =========================================================================== report

@@ -2,9 +2,8 @@
 
 ``run(inp, method)`` dispatches a batch (:class:`~gswitch.engine.core.EngineInput`):
 
-- ``"fast"`` (default): the compiled per-case kernel (:mod:`.jit`, numba) for the closed-form
-  models (no contact law, or Kelvin-Voigt); the vectorised numpy engine (:mod:`.core`) for
-  nonlinear contact laws;
+- ``"fast"`` (default): the compiled per-case kernel (:mod:`.jit`, numba, all cores), or the
+  vectorised numpy engine (:mod:`.core`) when numba is missing;
 - ``"numpy"``: always the vectorised numpy engine;
 - ``"reference"``: scipy ``solve_ivp`` (DOP853) case by case, for validation.
 """
@@ -44,5 +43,5 @@ def run(inp: EngineInput, method: str = "fast") -> dict:
         if jit.supports(inp):
             return jit.run(inp)
         if method == "jit":
-            raise ValueError("the compiled kernel handles no contact law or Kelvin-Voigt only")
+            raise ValueError("the compiled kernel needs numba and a contact law gswitch ships")
     return core.run(inp)

@@ -1,10 +1,11 @@
 """Compiled per-case kernel for the closed-form modes (numba), run over a batch in parallel.
 
-The same hybrid model and the same closed forms as :mod:`gswitch.engine.core` (modes STUCK,
-FREE and Kelvin-Voigt contact; no contact law = free passage through the gap), written as a
-scalar event loop per case and compiled with numba, with the batch spread over the cores
-(``numba.prange``). It is an independent second implementation: the test-suite checks the two
-against each other and against scipy. Nonlinear contact laws stay on the vectorised engine.
+The same hybrid model, closed forms and contact integrator as :mod:`gswitch.engine.core`
+(modes STUCK, FREE, Kelvin-Voigt contact in closed form, nonlinear contact with adaptive
+Dormand-Prince 5(4); no contact law = free passage through the gap), written as a scalar event
+loop per case and compiled with numba, with the batch spread over the cores (``numba.prange``).
+It is a second implementation: the test-suite checks the two against each other and against
+scipy.
 
 Events are searched on 16 samples per period of the fastest component; the scan stops at the
 first sample interval holding an event (direct sign change, or a crest of the event function
@@ -27,17 +28,45 @@ except ImportError:  # pragma: no cover
 
 __all__ = ["HAVE_NUMBA", "run", "supports"]
 
-FREE, STUCK, KV = 0, 1, 2
+FREE, STUCK, KV, NL = 0, 1, 2, 3
 _SUB = 16
 _NP = 18  # phase coefficient count
 _MAXC = 64  # stored contact intervals per case
 
 
+_HERTZ_FACTOR = {
+    # hysteresis factor alpha in P = K delta^n (1 + alpha delta'/v-), from the restitution e
+    "HuntCrossley": lambda e: 1.5 * (1.0 - e),
+    "LankaraniNikravesh": lambda e: 0.75 * (1.0 - e * e),
+    "Flores": lambda e: 1.6 * (1.0 - e) / e,
+}
+
+
 def supports(inp) -> bool:
-    """Whether the compiled kernel handles this batch (no contact law, or Kelvin-Voigt)."""
+    """Whether the compiled kernel handles this batch (every law gswitch ships)."""
     if not HAVE_NUMBA:
         return False
-    return inp.contact_kind is None or getattr(inp.contact_kind, "linear", False)
+    kind = inp.contact_kind
+    return kind is None or getattr(kind, "linear", False) or kind.__name__ in (
+        "Impact", *_HERTZ_FACTOR)
+
+
+def _law_arrays(inp, n):
+    """Law code (0 none, 1 Kelvin-Voigt, 2 Impact, 3 Hertz-type) and its per-case parameters."""
+
+    def arr(key, default=0.0):
+        return np.ascontiguousarray(np.broadcast_to(inp.contact.get(key, default), (n,)), float)
+
+    kind = inp.contact_kind
+    zero = np.zeros(n)
+    if kind is None:
+        return 0, zero, zero, zero, zero
+    if getattr(kind, "linear", False):
+        return 1, arr("stiffness"), arr("damping"), zero, zero
+    if kind.__name__ == "Impact":
+        return 2, arr("stiffness"), arr("damping"), arr("exponent"), arr("penetration")
+    alpha = _HERTZ_FACTOR[kind.__name__](arr("restitution"))
+    return 3, arr("stiffness"), zero, arr("exponent"), np.ascontiguousarray(alpha)
 
 
 if HAVE_NUMBA:
@@ -262,9 +291,88 @@ if HAVE_NUMBA:
             ta = tb
         return np.inf, -1
 
+
+    # ------------------------------------------------------------------ nonlinear contact
+    _CN = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
+    _AM = np.array([
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [1 / 5, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [3 / 40, 9 / 40, 0.0, 0.0, 0.0, 0.0],
+        [44 / 45, -56 / 15, 32 / 9, 0.0, 0.0, 0.0],
+        [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729, 0.0, 0.0],
+        [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656, 0.0],
+        [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84],
+    ])
+    _BW = np.array([35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0.0])
+    _EW = _BW - np.array([5179 / 57600, 0.0, 7571 / 16695, 393 / 640, -92097 / 339200,
+                          187 / 2100, 1 / 40])
+
+    @jit
+    def _nlforce(law, K, ex, Cc, ax, vm, pen, dv):
+        """Impact (law 2) or Hertz-type with hysteresis damping factor ``ax`` (law 3) [N]."""
+        if pen <= 0.0:
+            return 0.0
+        base = K * pen**ex
+        if law == 2:
+            D = min(pen / ax, 1.0)
+            f = base + Cc * D * D * (3.0 - 2.0 * D) * dv
+        elif vm > 0.0:
+            f = base * (1.0 + ax * dv / vm)
+        else:
+            f = base
+        return max(f, 0.0)
+
+    @jit
+    def _nlacc(P, law, m, d, K, ex, Cc, ax, vm, tau, u, v):
+        f, _, _ = _forcing(P, tau)
+        return f - 2.0 * P[0] * v - P[1] * u - _nlforce(law, K, ex, Cc, ax, vm, u - d, v) / m
+
+    @jit
+    def _dp5(P, law, m, d, K, ex, Cc, ax, vm, tau, u, v, a0, h):
+        ku = np.empty(7)
+        kv = np.empty(7)
+        ku[0] = v
+        kv[0] = a0
+        for st in range(1, 7):
+            uu = u
+            vv = v
+            for q in range(st):
+                uu += h * _AM[st, q] * ku[q]
+                vv += h * _AM[st, q] * kv[q]
+            ku[st] = vv
+            kv[st] = _nlacc(P, law, m, d, K, ex, Cc, ax, vm, tau + _CN[st] * h, uu, vv)
+        un = u
+        vn = v
+        eu = 0.0
+        ev = 0.0
+        for q in range(7):
+            un += h * _BW[q] * ku[q]
+            vn += h * _BW[q] * kv[q]
+            eu += h * _EW[q] * ku[q]
+            ev += h * _EW[q] * kv[q]
+        return un, vn, eu, ev, kv[6]
+
+    @jit
+    def _herm5(u0, v0, a0, u1, v1, a1, h, x):
+        x2 = x * x
+        x3 = x2 * x
+        x4 = x3 * x
+        x5 = x4 * x
+        u = ((1 - 10 * x3 + 15 * x4 - 6 * x5) * u0 + (x - 6 * x3 + 8 * x4 - 3 * x5) * h * v0
+             + (0.5 * x2 - 1.5 * x3 + 1.5 * x4 - 0.5 * x5) * h * h * a0
+             + (10 * x3 - 15 * x4 + 6 * x5) * u1 + (-4 * x3 + 7 * x4 - 3 * x5) * h * v1
+             + (0.5 * x3 - x4 + 0.5 * x5) * h * h * a1)
+        d00 = (-30 * x2 + 60 * x3 - 30 * x4) / h
+        v = (d00 * u0 + (1 - 18 * x2 + 32 * x3 - 15 * x4) * v0
+             + (x - 4.5 * x2 + 6 * x3 - 2.5 * x4) * h * a0 - d00 * u1
+             + (-12 * x2 + 28 * x3 - 15 * x4) * v1 + (1.5 * x2 - 4 * x3 + 2.5 * x4) * h * a1)
+        return u, v
+
     @jit
     def _case(i, m, k, c, d, F0, g, stop, edges, c0, c1, s, cc, w, horizon, early, K, Cc,
-              kv, u_init, v_init, t_eval, o_f, o_i, c_on, c_off, h_u, h_v, h_p, max_events):
+              law, ex, ax, rtol, max_steps, u_init, v_init, t_eval, o_f, o_i, c_on, c_off,
+              h_u, h_v, h_p, max_events):
+        kv = law == 1
         p = c0.shape[1]
         pend = edges[i, p]
         hz = horizon[i]
@@ -288,6 +396,9 @@ if HAVE_NUMBA:
         nev = 0
         nrec = t_eval.shape[1] if t_eval.shape[0] > 0 else 0
         ir = 0
+        vm = 0.0
+        hnl = np.nan
+        steps = 0
         while True:
             # ---- phase set-up at time t
             j = -1
@@ -330,6 +441,117 @@ if HAVE_NUMBA:
                 break
             tau = 0.0
             newphase = False
+            if mode == NL:
+                # ---- adaptive Dormand-Prince 5(4) until separation or the phase end
+                scale_v = max(abs(vm), d * P[17])
+                a0 = _nlacc(P, law, m, d, K, ex, Cc, ax, vm, tau, u, v)
+                if math.isnan(hnl):
+                    vv0 = max(abs(v), 1e-6)
+                    dm_ = ((ex + 1.0) * m * vv0 * vv0 / (2.0 * K)) ** (1.0 / (ex + 1.0))
+                    hnl = max(dm_ / vv0 / 50.0, 1e-12)
+                sep = False
+                while tau < tend:
+                    steps += 1
+                    if steps > max_steps:
+                        status = 3
+                        break
+                    pen = max(u - d, 1e-30)
+                    keff = K * ex * pen ** (ex - 1.0)
+                    ceff = (_nlforce(law, K, ex, Cc, ax, max(vm, 1e-30), pen, 1.0)
+                            - _nlforce(law, K, ex, Cc, ax, max(vm, 1e-30), pen, 0.0))
+                    wl = math.sqrt(keff / m + P[1])
+                    rate = max(ceff, 0.0) / m + 2.0 * P[0]
+                    hmax = min(0.3 / wl, 2.5 / max(rate, 1e-300))
+                    h = max(min(hnl, hmax, tend - tau), 1e-300)
+                    un, vn, eu, ev, a1 = _dp5(P, law, m, d, K, ex, Cc, ax, vm, tau, u, v, a0, h)
+                    dl = abs(un - d)
+                    err = max(abs(eu) / (rtol * (d + dl) * 1e-3 + rtol * dl),
+                              abs(ev) / (rtol * scale_v))
+                    fac = min(max(0.9 * max(err, 1e-10) ** -0.2, 0.2), 5.0)
+                    if err > 1.0:
+                        hnl = h * min(fac, 0.9)
+                        if h < 1e-15 * max(t0 + tau, 1e-9):
+                            status = 2
+                            break
+                        continue
+                    hnl = min(h * fac, hmax * 4.0)
+                    frac = 1.0
+                    if un <= d:  # separation inside the step: root of the interpolant
+                        lo = 0.0
+                        hi = 1.0
+                        for _ in range(60):
+                            mid = 0.5 * (lo + hi)
+                            um, _ = _herm5(u, v, a0, un, vn, a1, h, mid)
+                            if um > d:
+                                lo = mid
+                            else:
+                                hi = mid
+                        tr = 0.5 * (lo + hi) * h
+                        for _ in range(3):  # re-integrate exactly to the root
+                            ue, ve, _, _, _ = _dp5(P, law, m, d, K, ex, Cc, ax, vm, tau, u, v,
+                                                   a0, tr)
+                            if ve < 0.0:
+                                tr = min(max(tr - (ue - d) / ve, 0.0), h)
+                        ue, ve, _, _, _ = _dp5(P, law, m, d, K, ex, Cc, ax, vm, tau, u, v, a0,
+                                               tr)
+                        frac = tr / h
+                        sep = True
+                    # crest, force peak and history inside the accepted (part of the) step
+                    if v > 0.0 and vn <= 0.0:
+                        lo = 0.0
+                        hi = 1.0
+                        for _ in range(60):
+                            mid = 0.5 * (lo + hi)
+                            _, vmid = _herm5(u, v, a0, un, vn, a1, h, mid)
+                            if vmid > 0.0:
+                                lo = mid
+                            else:
+                                hi = mid
+                        xc = 0.5 * (lo + hi)
+                        uc, _ = _herm5(u, v, a0, un, vn, a1, h, xc)
+                        if uc > umax:
+                            umax = uc
+                            tmax = t0 + tau + xc * h
+                    for q in range(1, 9):
+                        ux, vx = _herm5(u, v, a0, un, vn, a1, h, q / 8.0 * frac)
+                        pmax = max(pmax, _nlforce(law, K, ex, Cc, ax, vm, ux - d, vx))
+                    tcut = tau + frac * h
+                    lastp = (not sep) and tcut >= tend
+                    while ir < nrec and (t_eval[i, ir] < t0 + tcut
+                                         or (lastp and t_eval[i, ir] <= t0 + tcut)):
+                        x = (t_eval[i, ir] - t0 - tau) / h
+                        ux, vx = _herm5(u, v, a0, un, vn, a1, h, x)
+                        h_u[i, ir] = ux
+                        h_v[i, ir] = vx
+                        h_p[i, ir] = _nlforce(law, K, ex, Cc, ax, vm, ux - d, vx)
+                        ir += 1
+                    if sep:
+                        tau = tcut
+                        u = d
+                        v = ve
+                        break
+                    tau = tcut
+                    u = un
+                    v = vn
+                    a0 = a1
+                t = t0 + tau
+                if status != 0:
+                    break
+                if sep:
+                    mode = FREE
+                    hnl = np.nan
+                    if not math.isnan(on):
+                        if nc < _MAXC:
+                            c_on[i, nc] = on
+                            c_off[i, nc] = t
+                        if nc == 0:
+                            first = t - on
+                        cdur += t - on
+                        nc += 1
+                        on = np.nan
+                elif seg_end <= hz and abs(t - seg_end) <= 1e-12 * max(seg_end, 1e-300):
+                    t = seg_end
+                continue
             while not newphase:
                 nev += 1
                 if nev > max_events:
@@ -390,9 +612,14 @@ if HAVE_NUMBA:
                     on = t
                     if math.isnan(closure):
                         closure = t
+                    vm = v
                     if kv:
                         mode = KV
                         newphase = True
+                    elif law >= 2:
+                        mode = NL
+                        newphase = True
+                        hnl = np.nan
                 elif kev == 1:
                     u = d
                     if not math.isnan(on):
@@ -466,15 +693,18 @@ if HAVE_NUMBA:
         o_f[i, 6] = hz if early else min(t, hz)
         o_i[i, 0] = nc
         o_i[i, 1] = status
+        o_i[i, 2] = steps
 
     @nb.njit(cache=True, parallel=True)
-    def _batch(m, k, c, d, F0, g, stop, edges, c0, c1, s, cc, w, horizon, early, K, Cc, kv,
-               u0, v0, t_eval, o_f, o_i, c_on, c_off, h_u, h_v, h_p, max_events):
+    def _batch(m, k, c, d, F0, g, stop, edges, c0, c1, s, cc, w, horizon, early, K, Cc, law,
+               ex, ax, rtol, max_steps, u0, v0, t_eval, o_f, o_i, c_on, c_off, h_u, h_v, h_p,
+               max_events):
         n = m.shape[0]
         for i in nb.prange(n):
             _case(i, m[i], k[i], c[i], d[i], F0[i], g[i], stop[i], edges, c0, c1, s, cc, w,
-                  horizon, early, K[i], Cc[i], kv, u0[i], v0[i], t_eval, o_f, o_i, c_on, c_off,
-                  h_u, h_v, h_p, max_events)
+                  horizon, early, K[i], Cc[i], law, ex[i], ax[i], rtol, max_steps, u0[i], v0[i],
+                  t_eval, o_f, o_i, c_on, c_off, h_u, h_v, h_p, max_events)
+        return 0
 
 
 def run(inp) -> dict[str, np.ndarray]:
@@ -484,9 +714,7 @@ def run(inp) -> dict[str, np.ndarray]:
     """
     n = inp.mass.shape[0]
     fo = inp.forcing
-    kv = inp.contact_kind is not None
-    K = np.ascontiguousarray(np.broadcast_to(inp.contact.get("stiffness", 0.0), (n,)), float)
-    Cc = np.ascontiguousarray(np.broadcast_to(inp.contact.get("damping", 0.0), (n,)), float)
+    law, K, Cc, ex, ax = _law_arrays(inp, n)
     u0 = np.zeros(n) if inp.u0 is None else np.ascontiguousarray(inp.u0, float)
     v0 = np.zeros(n) if inp.v0 is None else np.ascontiguousarray(inp.v0, float)
     t_eval = np.zeros((0, 0)) if inp.t_eval is None else np.ascontiguousarray(inp.t_eval, float)
@@ -495,7 +723,7 @@ def run(inp) -> dict[str, np.ndarray]:
     h_v = np.full(shp, np.nan)
     h_p = np.zeros(shp)
     o_f = np.zeros((n, 7))
-    o_i = np.zeros((n, 2), np.int64)
+    o_i = np.zeros((n, 3), np.int64)
     c_on = np.full((n, _MAXC), np.nan)
     c_off = np.full((n, _MAXC), np.nan)
     c = np.ascontiguousarray
@@ -503,8 +731,9 @@ def run(inp) -> dict[str, np.ndarray]:
     _batch(c(inp.mass, float), c(inp.stiffness, float), c(inp.damping, float), c(inp.gap, float),
            c(inp.preload, float), c(inp.gain, float), c(inp.back_stop, np.bool_),
            c(fo.edges), c(fo.c0), c(fo.c1), c(fo.s), c(fo.c), c(fo.w),
-           c(inp.horizon, float), bool(inp.early_stop), K, Cc, kv, u0, v0, t_eval, o_f, o_i,
-           c_on, c_off, h_u, h_v, h_p, int(inp.max_events))
+           c(inp.horizon, float), bool(inp.early_stop), K, Cc, law, ex, ax, float(inp.rtol),
+           int(inp.max_steps), u0, v0, t_eval, o_f, o_i, c_on, c_off, h_u, h_v, h_p,
+           int(inp.max_events))
     nc = o_i[:, 0]
     kmax = max(int(min(nc.max(), _MAXC)), 1)
     out = dict(
@@ -521,7 +750,7 @@ def run(inp) -> dict[str, np.ndarray]:
         contact_off=c_off[:, :kmax],
         status=o_i[:, 1],
         horizon=o_f[:, 6],
-        steps=np.zeros(n, int),
+        steps=o_i[:, 2],
     )
     if inp.t_eval is not None:
         out.update(displacement=h_u, velocity=h_v, contact_force=h_p)
