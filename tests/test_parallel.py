@@ -129,6 +129,30 @@ def test_progress_bar_counts_cases_and_chunks(capsys):
     assert capsys.readouterr().err == ""
 
 
+def test_progress_bar_starts_from_resumed_cases(tmp_path, capsys):
+    store = tmp_path / "store"
+    with pytest.raises(RunInterrupted):
+        run_chunks(
+            noisy_chunk,
+            job(30, 10, interrupt={2}),
+            store=store,
+            fingerprint="p",
+            workers=1,
+            progress=False,
+        )
+    run_chunks(
+        noisy_chunk,
+        job(30, 10),
+        store=store,
+        resume=True,
+        fingerprint="p",
+        workers=1,
+        progress=True,
+    )
+    first_frame = capsys.readouterr().err.split("\r")[1]
+    assert "20/30" in first_frame and "chunks 2/3" in first_frame  # 2 chunks came from disk
+
+
 # ------------------------------------------------------------------ store and resume
 def test_resume_computes_only_missing_chunks_serial(tmp_path, reference):
     store, marks = tmp_path / "store", tmp_path / "marks"
@@ -181,7 +205,7 @@ def test_resume_after_failure_in_process_pool(tmp_path, reference):
         store=store,
         resume=True,
         fingerprint="job-2",
-        workers=2,
+        workers=1,  # the resumed part may run on any backend (one pool start per test is enough)
         progress=False,
     )
     assert computed(marks) == Counter({i: 1 for i in set(range(12)) - saved})
@@ -224,7 +248,7 @@ def test_keyboard_interrupt_in_process_pool_stops_workers_and_resumes(tmp_path, 
     saved = {int(p.stem.split("-")[1]) for p in store.glob("chunk-*.npz")}
     assert info.value.done == len(saved) < 12 and 5 not in saved
     resumed = run_chunks(
-        noisy_chunk, job(), store=store, resume=True, fingerprint="job-4", workers=2, progress=False
+        noisy_chunk, job(), store=store, resume=True, fingerprint="job-4", workers=1, progress=False
     )
     assert_same_results(reference, resumed)
 

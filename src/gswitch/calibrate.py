@@ -900,7 +900,7 @@ def _sigma_x(jac: np.ndarray, fun: np.ndarray) -> np.ndarray:
     _, sv, vt = np.linalg.svd(jac, full_matrices=False)
     if sv.size == 0 or sv[0] == 0:
         return out
-    ok = sv > sv[0] * 1e-8
+    ok = sv > sv[0] * 1e-6  # below: the finite-difference noise floor (diff_step 1e-6)
     # parameters touched by an unconstrained direction have no defined uncertainty
     bad = np.any(np.abs(vt[~ok]) > 1e-6, axis=0) if (~ok).any() else np.zeros(p, bool)
     cov = (vt[ok].T / sv[ok] ** 2) @ vt[ok] * s2

@@ -65,7 +65,12 @@ __all__ = [
 ]
 
 #: Modules that define subcommands, each with ``add_commands(register)``; imported by :func:`main`.
-COMMAND_MODULES: list[str] = ["gswitch.cli", "gswitch.cli_sweep", "gswitch.cli_design"]
+COMMAND_MODULES: list[str] = [
+    "gswitch.cli",
+    "gswitch.cli_sweep",
+    "gswitch.cli_study",
+    "gswitch.cli_design",
+]
 
 PULSE_CHOICES = (
     "half-sine",

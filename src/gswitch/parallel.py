@@ -260,8 +260,9 @@ def job_fingerprint(*parts: Any) -> str:
     """A stable hexadecimal SHA-256 fingerprint of a job description.
 
     Numbers, strings, bytes, None, arrays (dtype, shape and bytes), lists, tuples, dicts (sorted
-    by key), dataclasses (class name and fields) and functions (module and qualified name) are
-    encoded canonically; anything else by its pickle.
+    by key), sets, dataclasses (class name and fields) and functions and classes (module and
+    qualified name only: add a code version to tell code changes apart) are encoded
+    canonically; anything else by its pickle.
 
     Parameters
     ----------
@@ -299,6 +300,10 @@ def _feed(h, obj) -> None:
         h.update(f"{type(obj).__name__}:{len(obj)}:".encode())
         for item in obj:
             _feed(h, item)
+    elif isinstance(obj, set | frozenset):  # iteration order varies between processes
+        h.update(f"set:{len(obj)}:".encode())
+        for digest in sorted(job_fingerprint(item) for item in obj):
+            h.update(digest.encode())
     elif isinstance(obj, Mapping):
         h.update(f"map:{len(obj)}:".encode())
         for key in sorted(obj, key=repr):
@@ -355,7 +360,9 @@ def run_chunks(
         :data:`DASK_RETRIES` retries; a chunk lost with its worker is rerun elsewhere.
     workers : int, optional
         Local processes (default ``os.cpu_count()``); ``1`` runs in this process, as does a job
-        with a single chunk left to compute. Not allowed together with ``client``.
+        with a single chunk left to compute. Not allowed together with ``client``. Processes
+        use the ``spawn`` start method, so ``func`` must be importable (defined at the top level
+        of a module, not in ``__main__`` of an interactive session).
     progress : bool, optional
         Show a ``tqdm`` bar on stderr (cases done, cases/s, time left). Default: when stderr is a
         terminal and the job has more than :data:`PROGRESS_MIN_CASES` cases.
@@ -405,10 +412,10 @@ def run_chunks(
     total_cases = sum(int(c.size) for c in chunks)
     if progress is None:
         progress = sys.stderr.isatty() and total_cases > PROGRESS_MIN_CASES
-    bar = _progress_bar(bool(progress), total_cases, len(chunks), desc)
     done_cases = sum(int(c.size) for c in chunks if c.index in results)
-    bar.update(done_cases)
-    bar.set_postfix_str(f"chunks {len(results)}/{len(chunks)}", refresh=False)
+    bar = _progress_bar(
+        bool(progress), total_cases, done_cases, desc, f"chunks {len(results)}/{len(chunks)}"
+    )
 
     def finish(chunk, result) -> None:
         result = _as_result(chunk, result)
@@ -423,11 +430,11 @@ def run_chunks(
             pass
         elif client is not None:
             _run_dask(func, todo, client, finish)
-        elif workers == 1 or len(todo) == 1:
+        elif (n_workers := min(_default_workers(workers), len(todo))) == 1:
             for chunk in todo:
                 finish(chunk, func(chunk))
         else:
-            _run_pool(func, todo, min(_default_workers(workers), len(todo)), finish)
+            _run_pool(func, todo, n_workers, finish)
     except KeyboardInterrupt:
         raise RunInterrupted(len(results), len(chunks), store_path) from None
     finally:
@@ -449,11 +456,7 @@ def _run_pool(func, todo, n_workers, finish) -> None:
                 chunk = pending.pop(future)
                 finish(chunk, future.result())
     except KeyboardInterrupt:
-        # Workers ignore SIGINT: stop them here rather than wait for their chunks. (No
-        # future.cancel(): on Python 3.11 the broken pool then fails setting its exception.)
-        for process in list((getattr(executor, "_processes", None) or {}).values()):
-            process.terminate()
-        executor.shutdown(wait=False)
+        _terminate(executor)
         raise
     except BaseException:
         # A chunk failed: drop the queued chunks, save those already running, then re-raise.
@@ -463,10 +466,20 @@ def _run_pool(func, todo, n_workers, finish) -> None:
             for future, chunk in pending.items():
                 if not future.cancelled() and future.exception() is None:
                     finish(chunk, future.result())
-        finally:
-            executor.shutdown(wait=True)
+        except KeyboardInterrupt:
+            _terminate(executor)
+            raise
+        executor.shutdown(wait=True)
         raise
     executor.shutdown(wait=True)
+
+
+def _terminate(executor: ProcessPoolExecutor) -> None:
+    # Workers ignore SIGINT: stop them here rather than wait for their chunks. (No
+    # future.cancel() before: on Python 3.11 the broken pool then fails setting its exception.)
+    for process in list((getattr(executor, "_processes", None) or {}).values()):
+        process.terminate()
+    executor.shutdown(wait=False)
 
 
 def _ignore_sigint() -> None:
@@ -648,13 +661,15 @@ class _NoBar:
         pass
 
 
-def _progress_bar(show: bool, total_cases: int, n_chunks: int, desc: str):
+def _progress_bar(show: bool, total_cases: int, done_cases: int, desc: str, postfix: str):
     if not show:
         return _NoBar()
     from tqdm import tqdm
 
     return tqdm(
         total=total_cases,
+        initial=done_cases,  # resumed cases: shown as done, not counted in the rate
+        postfix=postfix,
         unit="case",
         unit_scale=total_cases >= 100_000,  # "1.2M" reads better than 1234567
         desc=desc,

@@ -456,6 +456,7 @@ class _Engine:
         if m0.any():
             ii = gi[m0]
             self.u[ii] = inp.gap[ii]
+            self._crest(ii, tt[m0], inp.gap[ii])  # a grazing crest may sit at this time
             self._contact_on(ii, tt[m0])
             self.vminus[ii] = vv[m0]
             if has_contact:

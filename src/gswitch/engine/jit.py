@@ -3,7 +3,8 @@
 The same hybrid model, closed forms and contact integrator as :mod:`gswitch.engine.core`
 (modes STUCK, FREE, Kelvin-Voigt contact in closed form, nonlinear contact with adaptive
 Dormand-Prince 5(4); no contact law = free passage through the gap), written as a scalar event
-loop per case and compiled with numba, with the batch spread over the cores (``numba.prange``).
+loop per case and compiled with numba (``nogil``), with the batch spread over the cores by
+threads (``GSWITCH_THREADS`` overrides the count).
 It is a second implementation: the test-suite checks the two against each other and against
 scipy.
 
@@ -16,6 +17,8 @@ the closed form.
 from __future__ import annotations
 
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -70,7 +73,7 @@ def _law_arrays(inp, n):
 
 
 if HAVE_NUMBA:
-    jit = nb.njit(cache=True, fastmath=False)
+    jit = nb.njit(cache=True, fastmath=False, nogil=True)
 
     @jit
     def _sinc(x):
@@ -565,12 +568,12 @@ if HAVE_NUMBA:
                     kinds[0] = 0
                     kinds[1] = 2
                     nk = 2
-                    if u > d:
+                    if u >= d:  # at or past the gap: watch for leaving it
                         kinds[nk] = 1
                         nk += 1
-                        if kv:
-                            kinds[nk] = 7
-                            nk += 1
+                    if kv and u > d:
+                        kinds[nk] = 7
+                        nk += 1
                     if stop:
                         kinds[nk] = 3
                         nk += 1
@@ -610,6 +613,9 @@ if HAVE_NUMBA:
                 if kev == 0:
                     u = d
                     on = t
+                    if d > umax:  # a grazing crest may sit within rounding of this time
+                        umax = d
+                        tmax = t
                     if math.isnan(closure):
                         closure = t
                     vm = v
@@ -695,16 +701,23 @@ if HAVE_NUMBA:
         o_i[i, 1] = status
         o_i[i, 2] = steps
 
-    @nb.njit(cache=True, parallel=True)
-    def _batch(m, k, c, d, F0, g, stop, edges, c0, c1, s, cc, w, horizon, early, K, Cc, law,
-               ex, ax, rtol, max_steps, u0, v0, t_eval, o_f, o_i, c_on, c_off, h_u, h_v, h_p,
-               max_events):
-        n = m.shape[0]
-        for i in nb.prange(n):
+    @jit
+    def _batch(lo, hi, m, k, c, d, F0, g, stop, edges, c0, c1, s, cc, w, horizon, early, K, Cc,
+               law, ex, ax, rtol, max_steps, u0, v0, t_eval, o_f, o_i, c_on, c_off, h_u, h_v,
+               h_p, max_events):
+        for i in range(lo, hi):
             _case(i, m[i], k[i], c[i], d[i], F0[i], g[i], stop[i], edges, c0, c1, s, cc, w,
                   horizon, early, K[i], Cc[i], law, ex[i], ax[i], rtol, max_steps, u0[i], v0[i],
                   t_eval, o_f, o_i, c_on, c_off, h_u, h_v, h_p, max_events)
         return 0
+
+
+def _threads(n: int) -> int:
+    """Worker threads for a batch of ``n`` cases: the cores, and no more than ``n / 256``."""
+    env = os.environ.get("GSWITCH_THREADS")
+    cores = int(env) if env else (len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+                                  else (os.cpu_count() or 1))
+    return max(1, min(cores, n // 256))
 
 
 def run(inp) -> dict[str, np.ndarray]:
@@ -728,12 +741,20 @@ def run(inp) -> dict[str, np.ndarray]:
     c_off = np.full((n, _MAXC), np.nan)
     c = np.ascontiguousarray
 
-    _batch(c(inp.mass, float), c(inp.stiffness, float), c(inp.damping, float), c(inp.gap, float),
-           c(inp.preload, float), c(inp.gain, float), c(inp.back_stop, np.bool_),
-           c(fo.edges), c(fo.c0), c(fo.c1), c(fo.s), c(fo.c), c(fo.w),
-           c(inp.horizon, float), bool(inp.early_stop), K, Cc, law, ex, ax, float(inp.rtol),
-           int(inp.max_steps), u0, v0, t_eval, o_f, o_i, c_on, c_off, h_u, h_v, h_p,
-           int(inp.max_events))
+    args = (c(inp.mass, float), c(inp.stiffness, float), c(inp.damping, float),
+            c(inp.gap, float), c(inp.preload, float), c(inp.gain, float),
+            c(inp.back_stop, np.bool_), c(fo.edges), c(fo.c0), c(fo.c1), c(fo.s), c(fo.c),
+            c(fo.w), c(inp.horizon, float), bool(inp.early_stop), K, Cc, law, ex, ax,
+            float(inp.rtol), int(inp.max_steps), u0, v0, t_eval, o_f, o_i, c_on, c_off, h_u,
+            h_v, h_p, int(inp.max_events))
+    nt = _threads(n)
+    if nt == 1:
+        _batch(0, n, *args)
+    else:
+        # the kernel releases the GIL: interleaved slices keep the threads' loads even
+        cuts = np.linspace(0, n, 4 * nt + 1).astype(int)
+        with ThreadPoolExecutor(nt) as pool:
+            list(pool.map(lambda q: _batch(cuts[q], cuts[q + 1], *args), range(4 * nt)))
     nc = o_i[:, 0]
     kmax = max(int(min(nc.max(), _MAXC)), 1)
     out = dict(

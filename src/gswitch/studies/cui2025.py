@@ -82,6 +82,7 @@ __all__ = [
     "critical_overload_on_grid",
     "closure_matches",
     "table_comparison",
+    "stored_fit_check",
 ]
 
 G = 9.80665  # standard gravity [m/s^2] (CGPM 1901), the paper's "g"

@@ -1,0 +1,160 @@
+"""Tests of gswitch.study and ``gswitch study``: a reduced study, its files, bad study files."""
+
+import json
+import textwrap
+
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+
+from gswitch import cli, presets
+from gswitch.errors import InputError
+from gswitch.study import StudySpec, Variant, load_spec, pf1_spec, run_study
+
+G = 9.80665
+MINI = """
+[study]
+name = "mini"
+critical_widths = 5
+
+[switch]
+mass = "0.067g"
+stiffness = "400N/m"
+gap = "0.53mm"
+preload = "0.077N"
+gain = 1.67
+
+[contact]
+law = "kelvin-voigt"
+stiffness = "1e6N/m"
+damping = "0.05N*s/m"
+
+[grid]
+peaks = ["250g", "400g"]
+widths = { start = "500us", stop = "1000us", step = "500us" }
+designs = ["400N/m", "600N/m"]
+duration = "2ms"
+theory = "contact-free"
+"""
+
+
+def _write(tmp_path, text, name="s.toml"):
+    f = tmp_path / name
+    f.write_text(textwrap.dedent(text), encoding="utf-8")
+    return f
+
+
+@pytest.fixture(scope="module")
+def pf1_reduced(tmp_path_factory):
+    """The PF-1 paper study on a reduced grid (the Tables 1-2 cells: 3 peaks x 2 widths)."""
+    spec = pf1_spec()
+    spec.peaks = np.array([200.0, 300.0, 400.0]) * G
+    spec.widths = np.array([5e-4, 1e-3])
+    spec.critical_widths = np.linspace(1e-4, 1e-3, 6)
+    out = tmp_path_factory.mktemp("pf1")
+    return run_study(spec, out)
+
+
+def test_study_pf1_reduced_writes_report_with_comparisons_and_images(pf1_reduced):
+    html = pf1_reduced.report.read_text(encoding="utf-8")
+    assert "Tables 1-2" in html and "Critical overloads" in html
+    assert "Section 4.2 closure statements" in html and "Disagreements" in html
+    assert html.count("data:image/png;base64,") >= 9  # every figure embedded
+    assert "http://" not in html and "https://" not in html.replace("https://doi.org", "")
+    for stem in ("fig06a_pulses", "fig10d_critical_curves", "fig10abc_phase_maps_calibrated"):
+        assert (pf1_reduced.out_dir / "figures" / f"{stem}.png").stat().st_size > 1000
+        assert (pf1_reduced.out_dir / "figures" / f"{stem}.svg").stat().st_size > 1000
+
+
+def test_study_pf1_reduced_data_files_are_readable(pf1_reduced):
+    ds = xr.open_dataset(pf1_reduced.out_dir / "data" / "calibrated.nc", engine="scipy")
+    assert ds["closed"].dtype == bool and ds["closed"].shape == (3, 3, 2)
+    np.testing.assert_array_equal(ds["closed"].values, pf1_reduced.datasets["calibrated"]
+                                  ["closed"].values)
+    csv = pd.read_csv(pf1_reduced.out_dir / "data" / "calibrated_grid.csv")
+    assert len(csv) == 18 and {"design", "peak", "width", "max_displacement"} <= set(csv)
+    crit = pd.read_csv(pf1_reduced.out_dir / "data" / "calibrated_critical_curves.csv")
+    assert len(crit) == 3 * 6
+
+
+def test_study_pf1_reduced_paper_numbers(pf1_reduced):
+    c = pf1_reduced.comparisons
+    cal = c["critical"][c["critical"].variant == "calibrated"]
+    np.testing.assert_allclose(cal["grid"] / G, [250, 300, 350])  # on the paper's own grid
+    counts = c["closure"].groupby("variant")["match"].sum()
+    assert counts["boundaries"] >= 116 and counts["calibrated"] >= 105
+    assert counts["as published"] == 79  # nothing closes: only the 79 open facts match
+    tab = c["tables"]
+    assert len(tab) == 24  # 2 variants x 6 cells x (theory, simulation)
+    ap = tab[(tab.variant == "as published") & (tab.kind == "theory")]
+    assert ap["closed"].sum() >= 5  # Eq. 3 with the stated m, K: far too large, closes
+
+
+def test_study_toml_custom_switch_runs(tmp_path):
+    res = run_study(_write(tmp_path, MINI), tmp_path / "out")
+    assert list(res.summary["design"]) == ["k = 400 N/m", "k = 600 N/m"]
+    ds = res.datasets["mini"]
+    assert ds["max_displacement"].shape == (2, 2, 2) and (ds["status"] == 0).all()
+    assert res.report.is_file() and not res.comparisons
+
+
+def test_study_examples_load():
+    spec = load_spec("examples/mems.toml")
+    assert float(spec.variants[0].designs["k = 1 N/m"].mass) == pytest.approx(1e-9)
+    assert spec.peaks.size == 10 and spec.widths.min() == pytest.approx(1e-4)
+    pf1 = load_spec("examples/pf1.toml")
+    ref = pf1_spec()
+    np.testing.assert_allclose(pf1.peaks, ref.peaks, rtol=1e-12)
+    np.testing.assert_allclose(pf1.widths, ref.widths, rtol=1e-12)
+    assert pf1.paper == "cui2025" and pf1.duration == pytest.approx(2e-3)
+    assert pf1.variants[1].designs["K = 48 N/m"] == presets.get("pf1-k48-calibrated")
+
+
+@pytest.mark.parametrize(
+    "change, key, reason",
+    [
+        (("[grid]\n", "[grid]\ncolour = 1\n"), "[grid].colour", "unknown key"),
+        (('mass = "0.067g"', 'mass = "0.067m"'), "[switch].mass", "mass"),
+        (('peaks = ["250g", "400g"]', "peaks = []"), "[grid].peaks", "empty"),
+        (('stiffness = "400N/m"', 'stiffness = 400'), "[switch].stiffness", "unit"),
+        (('law = "kelvin-voigt"', 'law = "glue"'), "[contact].law", "unknown"),
+        (('step = "500us"', 'step = "0us"'), "[grid].widths", "step > 0"),
+    ],
+)
+def test_study_bad_files_name_file_key_and_reason(tmp_path, change, key, reason):
+    f = _write(tmp_path, MINI.replace(*change))
+    with pytest.raises(InputError) as info:
+        load_spec(f)
+    msg = str(info.value)
+    assert str(f) in msg and key in msg and reason in msg
+
+
+def test_study_missing_file_and_bad_toml(tmp_path):
+    with pytest.raises(InputError, match="not found"):
+        load_spec(tmp_path / "nope.toml")
+    with pytest.raises(InputError, match="not valid TOML"):
+        load_spec(_write(tmp_path, "[grid\n"))
+
+
+def test_study_spec_rejects_mixed_contact_laws():
+    a = presets.get("pf1-k48")
+    with pytest.raises(InputError, match="share the contact-law"):
+        Variant("x", {"a": a, "b": a.replace(contact=None)})
+    with pytest.raises(InputError, match="non-empty"):
+        StudySpec("x", [Variant("x", {"a": a})], peaks=[], widths=[1e-3])
+
+
+def test_cli_study_json_and_bad_file_exit_2(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(cli, "COMMAND_MODULES", ["gswitch.cli", "gswitch.cli_study"])
+    f = _write(tmp_path, MINI)
+    status = cli.main(["study", str(f), "--out", str(tmp_path / "o"), "--json"])
+    out = capsys.readouterr().out
+    assert status == 0
+    data = json.loads(out)
+    assert data["name"] == "mini" and data["report"].endswith("report.html")
+    assert len(data["summary"]) == 2 and data["wall_time"] > 0
+    bad = _write(tmp_path, MINI.replace('gap = "0.53mm"', 'gap = "0.53g"'), "bad.toml")
+    status = cli.main(["study", str(bad), "--out", str(tmp_path / "o2")])
+    err = capsys.readouterr().err
+    assert status == 2 and str(bad) in err and "[switch].gap" in err
