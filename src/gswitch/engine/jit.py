@@ -119,6 +119,12 @@ if HAVE_NUMBA:
 
     @jit
     def _eval(P, tau):
+        u, v, a, _, _ = _eval_sc(P, tau)
+        return u, v, a
+
+    @jit
+    def _eval_sc(P, tau):
+        """State at ``tau`` and ``sin, cos`` of the forcing phase (reused by the caller)."""
         sig = P[0]
         wn2 = P[1]
         w = P[6]
@@ -159,7 +165,7 @@ if HAVE_NUMBA:
             v += w * (P[13] * cw - P[14] * sw)
         f = P[2] + P[3] * tau + S * sw + C * cw
         a = f - 2.0 * sig * v - wn2 * u
-        return u, v, a
+        return u, v, a, sw, cw
 
     @jit
     def _forcing(P, tau):
@@ -174,8 +180,11 @@ if HAVE_NUMBA:
     @jit
     def _state(P, tau):
         """Displacement, velocity, acceleration, jerk, snap and the forcing at ``tau``."""
-        u, v, a = _eval(P, tau)
-        f, fd, fdd = _forcing(P, tau)
+        u, v, a, sw, cw = _eval_sc(P, tau)
+        w = P[6]
+        f = P[2] + P[3] * tau + P[4] * sw + P[5] * cw
+        fd = P[3] + w * (P[4] * cw - P[5] * sw)
+        fdd = -w * w * (P[4] * sw + P[5] * cw)
         j = fd - 2.0 * P[0] * a - P[1] * v
         sn = fdd - 2.0 * P[0] * j - P[1] * a
         return u, v, a, j, sn, f, fd, fdd
