@@ -381,6 +381,18 @@ if HAVE_NUMBA:
         return u, v
 
     @jit
+    def _close(i, t, on, nc, cdur, first, c_on, c_off):
+        """End the open contact interval ``[on, t]``: returns ``(on, nc, cdur, first)``."""
+        if math.isnan(on):
+            return on, nc, cdur, first
+        if nc < _MAXC:
+            c_on[i, nc] = on
+            c_off[i, nc] = t
+        if nc == 0:
+            first = t - on
+        return np.nan, nc + 1, cdur + t - on, first
+
+    @jit
     def _case(i, m, k, c, d, F0, g, stop, edges, c0, c1, s, cc, w, horizon, early, K, Cc,
               law, ex, ax, rtol, max_steps, u_init, v_init, t_eval, o_f, o_i, c_on, c_off,
               h_u, h_v, h_p, max_events):
@@ -552,15 +564,7 @@ if HAVE_NUMBA:
                 if sep:
                     mode = FREE
                     hnl = np.nan
-                    if not math.isnan(on):
-                        if nc < _MAXC:
-                            c_on[i, nc] = on
-                            c_off[i, nc] = t
-                        if nc == 0:
-                            first = t - on
-                        cdur += t - on
-                        nc += 1
-                        on = np.nan
+                    on, nc, cdur, first = _close(i, t, on, nc, cdur, first, c_on, c_off)
                 elif seg_end <= hz and abs(t - seg_end) <= 1e-12 * max(seg_end, 1e-300):
                     t = seg_end
                 continue
@@ -637,15 +641,7 @@ if HAVE_NUMBA:
                         hnl = np.nan
                 elif kev == 1:
                     u = d
-                    if not math.isnan(on):
-                        if nc < _MAXC:
-                            c_on[i, nc] = on
-                            c_off[i, nc] = t
-                        if nc == 0:
-                            first = t - on
-                        cdur += t - on
-                        nc += 1
-                        on = np.nan
+                    on, nc, cdur, first = _close(i, t, on, nc, cdur, first, c_on, c_off)
                 elif kev == 2:
                     if u > umax:
                         umax = u
@@ -668,15 +664,7 @@ if HAVE_NUMBA:
                     newphase = True
                     if u <= d:
                         u = d
-                        if not math.isnan(on):
-                            if nc < _MAXC:
-                                c_on[i, nc] = on
-                                c_off[i, nc] = t
-                            if nc == 0:
-                                first = t - on
-                            cdur += t - on
-                            nc += 1
-                            on = np.nan
+                        on, nc, cdur, first = _close(i, t, on, nc, cdur, first, c_on, c_off)
                 elif kev == 7:
                     mode = KV
                     newphase = True
@@ -691,14 +679,7 @@ if HAVE_NUMBA:
         if u > umax:
             umax = u
             tmax = t
-        if not math.isnan(on):
-            if nc < _MAXC:
-                c_on[i, nc] = on
-                c_off[i, nc] = t
-            if nc == 0:
-                first = t - on
-            cdur += t - on
-            nc += 1
+        on, nc, cdur, first = _close(i, t, on, nc, cdur, first, c_on, c_off)
         o_f[i, 0] = closure
         o_f[i, 1] = umax
         o_f[i, 2] = tmax
