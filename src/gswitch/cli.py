@@ -33,6 +33,7 @@ import argparse
 import importlib
 import json
 import math
+import os
 import re
 import sys
 from collections.abc import Callable
@@ -206,9 +207,17 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except SystemExit as exc:  # --help and --version
         return exc.code if isinstance(exc.code, int) else 0
-    except KeyboardInterrupt:
-        print("gswitch: interrupted", file=sys.stderr)
+    except KeyboardInterrupt as exc:
+        # a chunked run says how much it saved and how to resume (parallel.RunInterrupted)
+        text = str(exc) if str(exc) else "interrupted"
+        print(f"gswitch: {text}", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # output piped into a pager or head that closed early
+        try:
+            sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - silence the flush at exit
+        except OSError:
+            pass
+        return 0
 
 
 # =========================================================================== helpers
