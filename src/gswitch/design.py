@@ -78,7 +78,30 @@ def _check_pulse(owner: str, pulse: Any) -> None:
 
 
 @dataclass(frozen=True)
-class MustFire:
+class _Requirement:
+    """An environment (a pulse) and the verdict the switch must give under it."""
+
+    pulse: Pulse
+    name: str = ""
+
+    #: The verdict the requirement asks for.
+    required_closed = True
+    kind = ""
+
+    def __post_init__(self) -> None:
+        cls = type(self).__name__
+        _check_pulse(cls, self.pulse)
+        if not isinstance(self.name, str):
+            raise InputError(f"{cls}.name must be a str; got {self.name!r}")
+
+    @property
+    def label(self) -> str:
+        """``name`` or a description of the pulse."""
+        return self.name or _pulse_label(self.pulse)
+
+
+@dataclass(frozen=True)
+class MustFire(_Requirement):
     """All-fire requirement: the switch must close under ``pulse``.
 
     Parameters
@@ -95,26 +118,12 @@ class MustFire:
     True
     """
 
-    pulse: Pulse
-    name: str = ""
-
-    #: The verdict the requirement asks for.
     required_closed = True
     kind = "must_fire"
 
-    def __post_init__(self) -> None:
-        _check_pulse("MustFire", self.pulse)
-        if not isinstance(self.name, str):
-            raise InputError(f"MustFire.name must be a str; got {self.name!r}")
-
-    @property
-    def label(self) -> str:
-        """``name`` or a description of the pulse."""
-        return self.name or _pulse_label(self.pulse)
-
 
 @dataclass(frozen=True)
-class MustNotFire:
+class MustNotFire(_Requirement):
     """No-fire requirement: the switch must stay open under ``pulse``.
 
     Parameters
@@ -130,21 +139,8 @@ class MustNotFire:
     False
     """
 
-    pulse: Pulse
-    name: str = ""
-
     required_closed = False
     kind = "must_not_fire"
-
-    def __post_init__(self) -> None:
-        _check_pulse("MustNotFire", self.pulse)
-        if not isinstance(self.name, str):
-            raise InputError(f"MustNotFire.name must be a str; got {self.name!r}")
-
-    @property
-    def label(self) -> str:
-        """``name`` or a description of the pulse."""
-        return self.name or _pulse_label(self.pulse)
 
 
 Requirement = MustFire | MustNotFire

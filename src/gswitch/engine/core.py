@@ -104,13 +104,6 @@ def _rows(a: np.ndarray, k: np.ndarray) -> np.ndarray:
     return a[np.arange(a.shape[0]), k]
 
 
-class _Sub:
-    """A view of a Phase restricted to some cases (so Newton runs only on those)."""
-
-    def __init__(self, ph: Phase, idx: np.ndarray):
-        self.ph = Phase(*(getattr(ph, f)[idx] for f in ph.__dataclass_fields__))
-
-
 # ----------------------------------------------------------------------------- engine
 class _Engine:
     def __init__(self, inp: EngineInput):
@@ -219,7 +212,7 @@ class _Engine:
         self.need[idx] = False
 
     def _sub(self, idx):
-        return Phase(*(getattr(self.ph, f)[idx] for f in self.ph.__dataclass_fields__))
+        return _take(self.ph, idx)
 
     # ------------------------------------------------------------------ records
     def _crest(self, idx, t, u):
@@ -307,7 +300,7 @@ class _Engine:
             best = np.where(better, tev, best)
             kind = np.where(better, k, kind)
 
-        def up_cross(f, fp, fpp_fun, fun, mask):
+        def up_cross(f, fp, fun, mask):
             """First up-crossing of 0 by f after the first sample (with hidden crests)."""
             out = np.full(n, np.inf)
             if not mask.any():
@@ -382,23 +375,23 @@ class _Engine:
         free = mode == FREE
         below = u[:, 0] < d
         # 1. reaching the gap (closure / contact start)
-        t_close = up_cross(u - d[:, None], v, None, f_gap, free)
+        t_close = up_cross(u - d[:, None], v, f_gap, free)
         consider(t_close, 0)
         # 2. leaving the gap region downward (free passage or after a KV force release)
-        t_leave = up_cross(d[:, None] - u, -v, None, f_neg_gap, free & ~below)
+        t_leave = up_cross(d[:, None] - u, -v, f_neg_gap, free & ~below)
         consider(t_leave, 1)
         # 3. crest (local max of u) in FREE/KV
         mov = ~stuck
-        t_crest = up_cross(-v, -a, None, f_vel_neg, mov)
+        t_crest = up_cross(-v, -a, f_vel_neg, mov)
         consider(t_crest, 2)
         # 4. back stop
         if inp.back_stop[idx].any():
-            t_stop = up_cross(-u, -v, None, f_neg_u, free & inp.back_stop[idx])
+            t_stop = up_cross(-u, -v, f_neg_u, free & inp.back_stop[idx])
             consider(t_stop, 3)
         # 5. release from the stop
         if stuck.any():
             f, fd, _ = ph.forcing(tg)
-            t_rel = up_cross(f, fd, None, f_force, stuck)
+            t_rel = up_cross(f, fd, f_force, stuck)
             consider(t_rel, 4)
         if self.is_kv:
             K = self.cp["stiffness"][idx][:, None]
@@ -425,12 +418,12 @@ class _Engine:
                 Ki, Ci = K[ii, 0], Cc[ii, 0]
                 return -(Ki * vv + Ci * aa), -(Ki * aa + Ci * jk), -(Ki * jk + Ci * sn)
 
-            t_off = up_cross(-P, -Pd, None, f_negP, kvm)
+            t_off = up_cross(-P, -Pd, f_negP, kvm)
             consider(t_off, 5)
-            t_pk = up_cross(-Pd, -(K * a), None, f_negPd, kvm)
+            t_pk = up_cross(-Pd, -(K * a), f_negPd, kvm)
             consider(t_pk, 6)
             # re-contact while still past the gap after a force release
-            t_on = up_cross(np.where(u > d[:, None], P, -1.0), Pd, None, f_P, free & (u[:, 0] > d))
+            t_on = up_cross(np.where(u > d[:, None], P, -1.0), Pd, f_P, free & (u[:, 0] > d))
             consider(t_on, 7)
         # window end
         t_w = tau0 + span
