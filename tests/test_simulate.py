@@ -7,7 +7,7 @@ import pytest
 
 from gswitch import G, KelvinVoigt, Switch
 from gswitch.errors import InputError
-from gswitch.pulses import HalfSine
+from gswitch.pulses import HalfSine, InitialPeakSawtooth, Rectangular
 from gswitch.simulate import Response, simulate
 
 PF1 = dict(mass=0.067e-3, stiffness=48.0, gap=0.53e-3)  # Cui et al. (2025), as published
@@ -83,3 +83,22 @@ def test_bad_input_is_rejected():
         simulate(sw, p, duration=-1.0)
     with pytest.raises(InputError, match="pulse must be a gswitch pulse"):
         simulate(sw, 300 * G)
+
+
+@pytest.mark.parametrize("method", ["fast", "numpy"])
+@pytest.mark.parametrize(
+    "pulse",
+    [Rectangular(1000.0, 1e-3), InitialPeakSawtooth(1000.0, 1e-3),
+     Rectangular(1000.0, 1e-3, start=2e-4)],
+    ids=["rectangular", "initial-peak-sawtooth", "delayed-rectangular"],
+)
+def test_preload_release_at_a_jump_of_the_pulse(pulse, method):
+    # the load jumps above the preload threshold (here 500 m/s^2) at a piece edge: the mass
+    # must leave the stop at once, as in the reference path (regression: it stayed stuck)
+    sw = Switch(mass=1e-4, stiffness=50.0, gap=1e-3, preload=0.05)
+    fast = simulate(sw, pulse, 2e-3, method=method)
+    ref = simulate(sw, pulse, 2e-3, method="reference")
+    assert fast.max_displacement > 0
+    # DOP853 at rtol 1e-12 vs closed form: ~1e-17 m here
+    assert fast.max_displacement == pytest.approx(ref.max_displacement, rel=1e-10)
+    assert fast.time_of_max == pytest.approx(ref.time_of_max, abs=1e-12)

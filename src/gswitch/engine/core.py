@@ -393,6 +393,11 @@ class _Engine:
             f, fd, _ = ph.forcing(tg)
             t_rel = up_cross(f, fd, f_force, stuck)
             consider(t_rel, 4)
+            # pushed off the stop already (a jump in the pulse, or a landing while the load
+            # exceeds the preload): released at once
+            now = stuck & (f[:, 0] > 0)
+            best = np.where(now, tau0, best)
+            kind = np.where(now, 4, kind)
         if self.is_kv:
             K = self.cp["stiffness"][idx][:, None]
             Cc = self.cp["damping"][idx][:, None]

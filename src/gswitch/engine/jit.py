@@ -458,6 +458,13 @@ if HAVE_NUMBA:
                   g * (S * sw0 + Cq * cw0), ww)
             t0 = t
             tend = max(min(seg_end, hz) - t, 0.0)
+            if mode == STUCK and t < hz and _forcing(P, 0.0)[0] > 0.0:
+                # pushed off the stop already (a jump in the pulse, or a landing while the
+                # load exceeds the preload): released at once
+                mode = FREE
+                u = 0.0
+                v = 0.0
+                continue
             if early and mode == STUCK and t >= pend:
                 hz = t
                 break
