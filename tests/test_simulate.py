@@ -7,7 +7,13 @@ import pytest
 
 from gswitch import G, KelvinVoigt, Switch
 from gswitch.errors import InputError
-from gswitch.pulses import HalfSine, InitialPeakSawtooth, Rectangular
+from gswitch.pulses import (
+    HalfSine,
+    Haversine,
+    InitialPeakSawtooth,
+    Rectangular,
+    TerminalPeakSawtooth,
+)
 from gswitch.simulate import Response, simulate
 
 PF1 = dict(mass=0.067e-3, stiffness=48.0, gap=0.53e-3)  # Cui et al. (2025), as published
@@ -102,3 +108,19 @@ def test_preload_release_at_a_jump_of_the_pulse(pulse, method):
     # DOP853 at rtol 1e-12 vs closed form: ~1e-17 m here
     assert fast.max_displacement == pytest.approx(ref.max_displacement, rel=1e-10)
     assert fast.time_of_max == pytest.approx(ref.time_of_max, abs=1e-12)
+
+
+@pytest.mark.parametrize("method", ["fast", "numpy"])
+@pytest.mark.parametrize("shape", [HalfSine, Haversine, TerminalPeakSawtooth])
+def test_back_stop_without_preload_releases_as_the_load_rises_from_zero(shape, method):
+    # F0 = 0 on a stop: the load starts at exactly 0 and rises (first non-zero derivative
+    # positive), so the mass leaves at t = 0 (regression: it stayed stuck)
+    sw = Switch(mass=1e-4, stiffness=50.0, gap=1e-3, back_stop=True)
+    pulse = shape(1000.0, 1e-3)
+    fast = simulate(sw, pulse, 2e-3, method=method)
+    ref = simulate(sw, pulse, 2e-3, method="reference")
+    # closed form vs DOP853 at rtol 1e-12
+    assert fast.max_displacement == pytest.approx(ref.max_displacement, rel=1e-10)
+    free = simulate(sw.replace(back_stop=False), pulse, 2e-3, method=method)
+    # the load never pulls back here, so the stop never acts: same as no stop at all
+    assert fast.max_displacement == pytest.approx(free.max_displacement, rel=1e-12)

@@ -395,7 +395,9 @@ class _Engine:
             consider(t_rel, 4)
             # pushed off the stop already (a jump in the pulse, or a landing while the load
             # exceeds the preload): released at once
-            now = stuck & (f[:, 0] > 0)
+            f0, fd0, fdd0 = ph.forcing(tau0)
+            push = np.where(f0 != 0, f0 > 0, np.where(fd0 != 0, fd0 > 0, fdd0 > 0))
+            now = stuck & push
             best = np.where(now, tau0, best)
             kind = np.where(now, 4, kind)
         if self.is_kv:

@@ -381,6 +381,17 @@ if HAVE_NUMBA:
         return u, v
 
     @jit
+    def _pushed(P):
+        """Whether the net load at the phase start pushes the mass off its stop: the first
+        non-zero of (f, f', f'') is positive."""
+        f, fd, fdd = _forcing(P, 0.0)
+        if f != 0.0:
+            return f > 0.0
+        if fd != 0.0:
+            return fd > 0.0
+        return fdd > 0.0
+
+    @jit
     def _close(i, t, on, nc, cdur, first, c_on, c_off):
         """End the open contact interval ``[on, t]``: returns ``(on, nc, cdur, first)``."""
         if math.isnan(on):
@@ -458,7 +469,7 @@ if HAVE_NUMBA:
                   g * (S * sw0 + Cq * cw0), ww)
             t0 = t
             tend = max(min(seg_end, hz) - t, 0.0)
-            if mode == STUCK and t < hz and _forcing(P, 0.0)[0] > 0.0:
+            if mode == STUCK and t < hz and _pushed(P):
                 # pushed off the stop already (a jump in the pulse, or a landing while the
                 # load exceeds the preload): released at once
                 mode = FREE
