@@ -124,3 +124,45 @@ def test_back_stop_without_preload_releases_as_the_load_rises_from_zero(shape, m
     free = simulate(sw.replace(back_stop=False), pulse, 2e-3, method=method)
     # the load never pulls back here, so the stop never acts: same as no stop at all
     assert fast.max_displacement == pytest.approx(free.max_displacement, rel=1e-12)
+
+
+def test_fast_matches_reference_on_random_models():
+    """Random switches (preload or not, stop or not, damping, every law family), every pulse
+    shape (measured ones too, with a start delay), 2 ms window or the whole response."""
+    from gswitch import HuntCrossley, Impact, Tabulated, Trapezoid, Triangle
+
+    rng = np.random.default_rng(2026)
+    shapes = [HalfSine, Haversine, Rectangular, Triangle, InitialPeakSawtooth,
+              TerminalPeakSawtooth]
+    for _ in range(30):
+        d = rng.uniform(0.2e-3, 1e-3)
+        pre = float(rng.choice([0.0, rng.uniform(0, 0.1)]))
+        law = [None, KelvinVoigt(rng.uniform(1e4, 1e6), rng.uniform(0, 0.05)), Impact(),
+               HuntCrossley(1e9, rng.uniform(0.5, 1.0))][rng.integers(4)]
+        sw = Switch(mass=rng.uniform(0.03e-3, 0.2e-3), stiffness=rng.uniform(20, 500), gap=d,
+                    preload=pre, back_stop=bool(rng.integers(2)) if pre == 0 else None,
+                    damping_ratio=float(rng.choice([0.0, rng.uniform(0, 0.3)])),
+                    gain=rng.uniform(1, 1.7), contact=law)
+        start = float(rng.choice([0.0, rng.uniform(0, 3e-4)]))
+        u = rng.random()
+        if u < 0.15:
+            acc = rng.uniform(0, 1, 7) * rng.uniform(100, 600) * G
+            acc[0] = 0.0
+            pulse = Tabulated(np.linspace(0, rng.uniform(2e-4, 1e-3), 7), acc, start=start)
+        elif u < 0.25:
+            pulse = Trapezoid(rng.uniform(50, 600) * G, 1e-3, 2e-4, 3e-4, start=start)
+        else:
+            pulse = shapes[rng.integers(len(shapes))](rng.uniform(50, 600) * G,
+                                                      rng.uniform(1e-4, 1.5e-3), start=start)
+        duration = [None, 2e-3][rng.integers(2)]
+        a = simulate(sw, pulse, duration)
+        b = simulate(sw, pulse, duration, method="reference")
+        assert a.closed == b.closed
+        assert a.bounces == b.bounces
+        # closed form / DP5 at rtol 1e-10 vs DOP853 at rtol 1e-12: 1e-7 relative covers the
+        # contact integrator's tolerance with margin (closed-form cases agree to ~1e-15)
+        assert a.max_displacement == pytest.approx(b.max_displacement, rel=1e-7, abs=1e-12)
+        if a.closed:
+            assert abs(a.closure_time - b.closure_time) < 1e-9  # closure precedes contact
+        if duration is None:
+            assert a.horizon == pytest.approx(b.horizon, abs=1e-8)  # same early-stop rule
