@@ -118,3 +118,20 @@ def test_unit_errors_in_the_switch_table_name_the_field(tmp_path):
     path.write_text(BASE.replace('"48N/m"', "48"))
     with pytest.raises(InputError, match=r"switch.stiffness: 48 has no unit"):
         load_requirements(path)
+
+
+def test_calibrated_pf1_example_selects_the_48_n_per_m_spring(capsys):
+    # the calibrated PF-1 (effective stiffness 8.663 K): K = 48 and 68 N/m meet the target
+    # impact and both no-fire shocks, K = 88 N/m misses the all-fire; 48 has the largest
+    # worst-case margin
+    example = EXAMPLE.with_name("requirements-pf1-calibrated.toml")
+    status, out, _ = run(capsys, "design", example, "--json")
+    assert status == 0
+    data = json.loads(out)
+    feasible = {round(c["stiffness"], 1): c["feasible"] for c in data["candidates"]}
+    assert feasible == {415.8: True, 589.1: True, 762.4: False}
+    assert data["selection"]["design"]["stiffness"] == pytest.approx(415.8)
+    assert data["selection"]["worst_margin"] > 0.1
+    (lo, hi), = data["feasible_ranges"][0]["intervals"]
+    # the bounds are verdict flips of the all-fire and the handling shock (rtol 1e-6)
+    assert lo == pytest.approx(247.0, rel=1e-3) and hi == pytest.approx(654.3, rel=1e-3)
