@@ -81,15 +81,20 @@ def _client(args):
     return getattr(args, "scheduler", None) or None
 
 
-def _add_sweep(p: argparse.ArgumentParser) -> None:
+def _add_common(p: argparse.ArgumentParser) -> None:
+    """Switch options plus the pulse shape and observation window shared by both commands."""
     add_switch_arguments(p)
+    p.add_argument("--shape", default="half-sine", help="pulse shape (default half-sine)")
+    p.add_argument("--duration", metavar="T", help="observation window, e.g. 2ms "
+                   "(default: the whole response)")
+
+
+def _add_sweep(p: argparse.ArgumentParser) -> None:
+    _add_common(p)
     g = p.add_argument_group("grid (lists a,b,c or ranges start:stop:step, with units)")
     for opt, (axis, dim) in _AXES.items():
         g.add_argument(f"--{opt.replace('_', '-')}", dest=opt, metavar="LIST",
                        help=f"values of {axis} ({dim})")
-    p.add_argument("--shape", default="half-sine", help="pulse shape (default half-sine)")
-    p.add_argument("--duration", metavar="T", help="observation window, e.g. 2ms "
-                   "(default: the whole response)")
     p.add_argument("--out", metavar="FILE", help="write the grid: .nc (netCDF) or .csv")
     p.add_argument("--store", metavar="DIR", help="save each finished chunk in DIR")
     p.add_argument("--resume", action="store_true", help="reuse finished chunks in --store")
@@ -146,14 +151,12 @@ def _run_sweep(args) -> int:
 
 
 def _add_critical(p: argparse.ArgumentParser) -> None:
-    add_switch_arguments(p)
-    p.add_argument("--shape", default="half-sine", help="pulse shape (default half-sine)")
+    _add_common(p)
     p.add_argument("--width", metavar="T0", help="one pulse width: the critical peak")
     p.add_argument("--widths", metavar="LIST", help="widths: the critical curve, e.g. "
                    "100us:1000us:50us")
     p.add_argument("--peak", metavar="A0", help="one peak: the critical (shortest) width")
     p.add_argument("--peaks", metavar="LIST", help="with --widths: the grid critical overload")
-    p.add_argument("--duration", metavar="T", help="observation window (default: whole response)")
     p.add_argument("--rtol", type=float, default=1e-4, help="relative tolerance (default 1e-4)")
     p.add_argument("--plot", metavar="FILE.png", help="draw the critical curve")
     p.add_argument("--json", action="store_true", help="machine-readable output")
