@@ -434,6 +434,42 @@ def test_perforated_film_table_falls_back_to_the_series_outside_its_octaves():
     assert J._csq(par, sq.ctypes.data, u) == J._csq_series(par, J._clamped(par[J._H0], u))
 
 
+def test_rarefied_film_coefficient_near_a_step_start_is_the_exact_formula_to_a_few_ulp():
+    # a step's stages take a rarefied plain film's h^1.159 by its binomial series about the
+    # step's start (contact.power_near, radius 0.061) instead of a pow: against the kernel's
+    # exact c(h) (effective_viscosity's mu / (1 + 9.638 Kn^1.159)) within a few ulp (both
+    # roundings: measured worst 7.8e-16, 3.5 ulp), random films 0.1-30 um at 1e2-1e5 Pa,
+    # stages to the radius; beyond it the exact formula itself
+    rng = np.random.default_rng(12)
+    J = jit_extended
+    worst = 0.0
+    for _ in range(30):
+        film = SqueezeFilm.rectangle(
+            100e-6, 200e-6, thickness=10 ** rng.uniform(-7, -4.5), pressure=10 ** rng.uniform(2, 5)
+        )
+        h0 = float(film.thickness)
+        par = _perforated_par(film, 0.8 * h0)
+        for hs in h0 * rng.uniform(0.01, 1.0, 20):
+            us = h0 - hs
+            start, ref = J._film_ref(par, us)
+            assert start == J._clamped(h0, us)
+            for x in rng.uniform(-0.06, 0.06, 25):
+                u = h0 - start * (1.0 + x)
+                c = J._csq_near(par, 0, u, start, ref)
+                exact = J._csq(par, 0, u)
+                worst = max(worst, abs(c / exact - 1.0))
+            u = h0 - start * 1.07  # outside the radius: the exact formula
+            assert J._csq_near(par, 0, u, start, ref) == J._csq(par, 0, u)
+    assert worst <= 6 * np.finfo(float).eps
+    # a film without rarefaction, and no film, take the exact formula (no reference)
+    plain = _perforated_par(
+        SqueezeFilm.rectangle(1e-4, 1e-4, thickness=6e-6, rarefaction=False), 5e-6
+    )
+    start, ref = J._film_ref(plain, 1e-6)
+    assert math.isnan(ref[0])
+    assert J._csq_near(plain, 0, 1.01e-6, start, ref) == J._csq(plain, 0, 1.01e-6)
+
+
 def test_perforated_films_of_a_batch_each_give_their_own_answers():
     # each case's table is its film's (a case with another film empties it): a batch of films
     # at three pressures equals each case alone, bit for bit

@@ -16,11 +16,14 @@ from gswitch.squeeze import (
     blech_double_series,
     blech_factor,
     disc_factor,
+    effective_viscosity,
+    effective_viscosity_of_power,
     hole_cell_factor,
     mean_free_path,
     perforated_cell,
     perforated_coefficient,
     perforated_film,
+    veijola_scale,
     veijola_viscosity,
 )
 
@@ -257,6 +260,19 @@ def test_veijola_effective_viscosity_in_its_published_form():
     assert_allclose(
         f.coefficient(5e-6), plain.coefficient(5e-6) / (1 + 9.638 * kn**1.159), rtol=1e-14
     )
+
+
+def test_veijola_fit_on_the_film_thickness_is_the_same_fit():
+    # mu h^e / (h^e + 9.638 lambda^e) is mu / (1 + 9.638 (lambda/h)^e) times h^e / h^e: equal to
+    # rounding (a few ulp: the two evaluations round differently), Kn from 1e-4 to 880 (the
+    # fit's range)
+    rng = np.random.default_rng(5)
+    lam = 10 ** rng.uniform(-8, -5, 2000)
+    h = lam / 10 ** rng.uniform(-4, math.log10(880.0), 2000)
+    mu = 1.8e-5
+    a = effective_viscosity(mu, lam / h)
+    b = effective_viscosity_of_power(mu, h**1.159, veijola_scale(lam))
+    assert np.max(np.abs(b / a - 1.0)) <= 8 * np.finfo(float).eps
 
 
 def test_mean_free_path_of_air_at_one_atmosphere_is_about_68_nm():

@@ -177,6 +177,49 @@ def effective_viscosity(viscosity, knudsen):
     return viscosity / (1.0 + VEIJOLA[0] * knudsen ** VEIJOLA[1])
 
 
+def veijola_scale(mean_free_path):
+    """Veijola's fit on the film thickness itself: ``b = 9.638 lambda^1.159`` [m^1.159].
+
+    With it :func:`effective_viscosity` reads ``mu_eff = mu h^e / (h^e + b)``, ``e = 1.159``
+    (numerator and denominator times ``h^e``: the same fit), which the compiled kernel's stages
+    evaluate from ``h^e`` near a step's start (:func:`effective_viscosity_of_power`).
+
+    Parameters
+    ----------
+    mean_free_path : float or ndarray
+        Mean free path ``lambda`` [m].
+
+    Returns
+    -------
+    float or ndarray
+        ``b`` [m^1.159].
+    """
+    return VEIJOLA[0] * mean_free_path ** VEIJOLA[1]
+
+
+def effective_viscosity_of_power(viscosity, hpow, scale):
+    """Veijola's effective viscosity from ``h^e``: ``mu h^e / (h^e + b)`` [Pa s].
+
+    Equal to :func:`effective_viscosity` at ``Kn = lambda / h`` (to rounding) with ``hpow = h^e``,
+    ``e = 1.159`` [m^1.159] and ``scale = b`` from :func:`veijola_scale` (Veijola et al. 1995).
+
+    Parameters
+    ----------
+    viscosity : float
+        Continuum viscosity ``mu`` [Pa s].
+    hpow : float
+        The film thickness to Veijola's exponent, ``h^1.159`` [m^1.159].
+    scale : float
+        ``b = 9.638 lambda^1.159`` [m^1.159].
+
+    Returns
+    -------
+    float
+        ``mu_eff`` [Pa s].
+    """
+    return viscosity * hpow / (hpow + scale)
+
+
 def veijola_viscosity(viscosity, knudsen):
     """Effective viscosity of a rarefied squeezed film [Pa s] (Veijola et al. 1995).
 

@@ -885,6 +885,10 @@ if HAVE_NUMBA:
             return x * s, _fma(x2, c, 1.0)
         return math.sin(x), math.cos(x)
 
+    #: ``sincos_small(x)`` -> ``(sin x, cos x)``, the series below ``|x| = 0.05``: the forcing's
+    #: rotation across a step's stages (the extended kernel's too)
+    sincos_small = _sincos_small
+
     # Dormand-Prince 8(5,3) (Hairer, Norsett & Wanner, Solving ODEs I, 2nd ed., II.10), the
     # coefficients of scipy's DOP853 (one home for the table)
     from scipy.integrate._ivp import dop853_coefficients as _d8

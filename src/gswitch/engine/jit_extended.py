@@ -139,7 +139,14 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 from scipy.integrate._ivp import dop853_coefficients as _dop
 
-from ..squeeze import effective_viscosity, perforated_cell, perforated_film
+from ..squeeze import (
+    VEIJOLA,
+    effective_viscosity,
+    effective_viscosity_of_power,
+    perforated_cell,
+    perforated_film,
+    veijola_scale,
+)
 from .extended import EPS_GAP, EPS_STOP, H_CEIL, H_FLOOR, SAMPLES_HELD, ExtendedInput
 from .jit import OVERFLOW, case_outputs
 
@@ -211,8 +218,11 @@ _CW_REC = 16  # the records' row
     _PPITCH,
     _PCELL,
     _PHOLE,
-) = range(38)
-_NPAR = 38
+    _VB,  # a rarefied plain film: Veijola's b = 9.638 lambda^1.159 (squeeze.veijola_scale)
+    _IM,  # 1 / m and 1 / m_e: the stages multiply (a division on their chain is slower)
+    _IME,
+) = range(41)
+_NPAR = 41
 # events
 (
     E_GAP,
@@ -273,6 +283,7 @@ def supports(inp: ExtendedInput) -> bool:
 
 _N_ST = _dop.N_STAGES  # 12
 _A = np.ascontiguousarray(_dop.A)
+_AA = np.ascontiguousarray(_dop.A @ _dop.A)  # the Nystrom form's weights (:func:`_step`)
 _B = np.ascontiguousarray(_dop.B)
 _CC = np.ascontiguousarray(_dop.C)
 _E3 = np.ascontiguousarray(_dop.E3)
@@ -314,8 +325,10 @@ if HAVE_NUMBA:
     from numba.cpython.unsafe.tuple import tuple_setitem
     from numba.np.unsafe.ndarray import to_fixed_tuple
 
+    from .. import contact as _contact
     from ..contact import NPACK
     from ..contact import compiled as _compiled_laws
+    from ..fma import fma as _fma
     from .jit import cubic_max as _cubic_max
     from .jit import halley_step as _halley_step
     from .jit import overflow_room as _overflow_room
@@ -323,8 +336,14 @@ if HAVE_NUMBA:
     from .jit import phase_coefficients as _lin_make
     from .jit import phase_derivatives as _lin_derivs
     from .jit import phase_state as _lin_eval
+    from .jit import sincos_small as _sincos_small
 
     law_force = _compiled_laws()
+    _power_near = _contact.power_near  # compiled by the call above
+    _power_ref_at = _contact.power_ref_at
+    # the binomial series of (1 + x)^1.159 and its radius: a rarefied film's h^e near a step's
+    # start (:func:`_film_ref`)
+    _FILM_SERIES = _contact.power_series(VEIJOLA[1])
 
     @nb.extending.intrinsic
     def _float_bits(typingctx, x):
@@ -334,6 +353,28 @@ if HAVE_NUMBA:
             return builder.bitcast(args[0], context.get_value_type(nb.types.int64))
 
         return nb.types.int64(nb.types.float64), codegen
+
+    @nb.extending.intrinsic
+    def _unowned(typingctx, arr):
+        """The array ``arr`` as a view of the same data with no owner (a null ``meminfo``):
+        reference counting it does nothing. Only while something else keeps ``arr``."""
+
+        def codegen(context, builder, signature, args):
+            ty = signature.args[0]
+            src = context.make_array(ty)(context, builder, value=args[0])
+            out = context.make_array(ty)(context, builder)
+            context.populate_array(
+                out,
+                data=src.data,
+                shape=src.shape,
+                strides=src.strides,
+                itemsize=src.itemsize,
+                meminfo=None,
+                parent=None,
+            )
+            return out._getvalue()
+
+        return arr(arr), codegen
 
     @nb.extending.intrinsic
     def _address(typingctx, addr):
@@ -391,6 +432,7 @@ if HAVE_NUMBA:
         return law_force(code, q, u - par[_D] - w, v - wd, vm)
 
     _mu_eff = jit(effective_viscosity)
+    _mu_eff_p = jit(effective_viscosity_of_power)
     _perforated = jit(perforated_film)
 
     @jit
@@ -472,7 +514,7 @@ if HAVE_NUMBA:
                     fv[j] += d * dx[j]
         sq[i, _SQ_N] = 1.0 if abs(cheb[_SQ_N - 1]) <= _SQ_TAIL * abs(f0) else -1.0
 
-    @jit
+    @jit_inline
     def _csq_table(par, sq, h):
         """A perforated film's coefficient [N s/m] at ``h`` [m] from its table at address
         ``sq`` (:func:`_sq_build`; the series outside it, :func:`_csq_series`)."""
@@ -481,17 +523,20 @@ if HAVE_NUMBA:
         b = _float_bits(h)
         i = (b >> 48) - _SQ_B0
         if 0 <= i < _SQ_NI:
-            t = nb.carray(_address(sq), (_SQ_NI + 1, _SQ_N + 1))
-            if t[i, _SQ_N] == 0.0:
-                _sq_build(par, t, i)
-            if t[i, _SQ_N] > 0.0:
+            # the row through the pointer itself (an array made of it in every stage would be
+            # reference-counted there)
+            t = _address(sq)
+            r = i * (_SQ_N + 1)
+            if t[r + _SQ_N] == 0.0:
+                _sq_build(par, nb.carray(t, (_SQ_NI + 1, _SQ_N + 1)), i)
+            if t[r + _SQ_N] > 0.0:
                 x = float((b & 0xFFFFFFFFFFFF) - 0x800000000000) * 7.105427357601002e-15
                 # Estrin's scheme (a shorter chain of dependent operations than Horner's)
                 x2 = x * x
                 x4 = x2 * x2
-                p0 = (t[i, 0] + t[i, 1] * x) + (t[i, 2] + t[i, 3] * x) * x2
-                p1 = (t[i, 4] + t[i, 5] * x) + (t[i, 6] + t[i, 7] * x) * x2
-                p2 = (t[i, 8] + t[i, 9] * x) + t[i, 10] * x2
+                p0 = (t[r] + t[r + 1] * x) + (t[r + 2] + t[r + 3] * x) * x2
+                p1 = (t[r + 4] + t[r + 5] * x) + (t[r + 6] + t[r + 7] * x) * x2
+                p2 = (t[r + 8] + t[r + 9] * x) + t[r + 10] * x2
                 return (p0 + (p1 + p2 * x4) * x4) / (h * h * h)
         return _csq_series(par, h)
 
@@ -511,6 +556,34 @@ if HAVE_NUMBA:
             mu = _mu_eff(mu, par[_LAMBDA] / h)
         return par[_G] * mu / (h * h * h)
 
+    @jit_inline
+    def _film_ref(par, u):
+        """The reference of :func:`_csq_near` at a step's start ``u`` [m]: ``(h, 1 / h,
+        h^e, h^e c_1, ..., h^e c_10)`` of :func:`gswitch.contact.power_ref_at` for a rarefied
+        plain film (``e = 1.159``, Veijola's exponent), NaN ``1 / h`` otherwise (never used)."""
+        if par[_HAS_SQ] == 0.0 or par[_PSHORT] != 0.0 or par[_RAREFIED] == 0.0:
+            return math.nan, _power_ref_at(math.nan, 0.0, _FILM_SERIES)
+        h = _clamped(par[_H0], u)
+        return h, _power_ref_at(h, h ** VEIJOLA[1], _FILM_SERIES)
+
+    @jit_inline
+    def _csq_near(par, sq, u, hs, ref):
+        """:func:`_csq` at a stage ``u`` [m] of a step that starts at the film thickness
+        ``hs`` with the reference ``ref`` (:func:`_film_ref`): a rarefied plain film's ``mu_eff
+        = mu h^e / (h^e + b)`` (:func:`gswitch.squeeze.effective_viscosity_of_power`) with
+        ``h^e = hs^e (1 + x)^e``, ``x = (h - hs) / hs``, by its binomial series
+        (:func:`gswitch.contact.power_near`: within a few ulp of ``hs^e (h / hs)^e`` where
+        ``|x|`` is inside the series' radius, 0.061; a stage's film moves by ``~|u'| h`` of a
+        ~1 um film, a few nm pressed) instead of a ``pow`` a stage; outside the radius, and
+        every other film, :func:`_csq` itself."""
+        if not math.isnan(ref[0]):
+            h = _clamped(par[_H0], u)
+            x = (h - hs) * ref[0]
+            if abs(x) <= _FILM_SERIES[0]:
+                p = _power_near(h, x, ref, _FILM_SERIES, False)
+                return par[_G] * _mu_eff_p(par[_MU], p, par[_VB]) / (h * h * h)
+        return _csq(par, sq, u)
+
     @jit
     def _fbias(par, u):
         """Electrostatic attraction ``q / (g - u)^2`` [N]."""
@@ -520,33 +593,40 @@ if HAVE_NUMBA:
         return par[_BQ] / (h * h)
 
     @jit_inline
+    def _mforce_c(par, cf, a, u, v, P):
+        """Net force on the moving contact [N] except the stop/latch reaction, the film's
+        coefficient ``cf`` [N s/m] and the housing's acceleration ``a`` [m/s^2] given."""
+        # the terms of the stage's velocity last (a stage's velocity comes last on its
+        # chain: the rest is summed while it is computed)
+        f = par[_GAIN] * par[_M] * a - par[_F0] - par[_K] * u + _fbias(par, u)
+        return _fma(-(par[_C] + cf), v, f) - P
+
+    @jit_inline
     def _mforce(par, sq, a, u, v, P):
         """Net force on the moving contact [N] except the stop/latch reaction."""
-        return (
-            par[_GAIN] * par[_M] * a
-            - par[_F0]
-            - par[_C] * v
-            - par[_K] * u
-            - P
-            + _fbias(par, u)
-            - _csq(par, sq, u) * v
-        )
+        return _mforce_c(par, _csq(par, sq, u), a, u, v, P)
+
+    @jit_inline
+    def _rhs_ac(par, q, code, vm, held, a, cf, u, v, w, wd):
+        """The right-hand side at ``(u, u', w, w')`` with the housing's acceleration ``a``
+        [m/s^2] and the film's coefficient ``cf`` [N s/m] given (:func:`_rhs4`, and the step's
+        stages, which take both from the step's start)."""
+        P = _pforce(par, q, code, vm, u, v, w, wd)
+        du = 0.0
+        dv = 0.0
+        if not held:
+            du = v
+            dv = _mforce_c(par, cf, a, u, v, P) * par[_IM]
+        if par[_HAS_E] != 0.0:
+            fe = par[_GE] * par[_ME] * a - par[_KE] * w
+            return du, dv, wd, (_fma(-par[_CE], wd, fe) + P) * par[_IME]
+        return du, dv, 0.0, 0.0
 
     @jit_inline
     def _rhs4(par, sq, q, code, vm, held, fi, t, u, v, w, wd):
         """The right-hand side at ``(t, u, u', w, w')``: scalars in, a tuple out (no array in
         the stages' loop); ``fi`` the piece's forcing (:func:`_forcing`)."""
-        P = _pforce(par, q, code, vm, u, v, w, wd)
-        a = _acc(fi, t)
-        du = 0.0
-        dv = 0.0
-        if not held:
-            du = v
-            dv = _mforce(par, sq, a, u, v, P) / par[_M]
-        if par[_HAS_E] != 0.0:
-            me = par[_ME]
-            return du, dv, wd, (par[_GE] * me * a - par[_CE] * wd - par[_KE] * w + P) / me
-        return du, dv, 0.0, 0.0
+        return _rhs_ac(par, q, code, vm, held, _acc(fi, t), _csq(par, sq, u), u, v, w, wd)
 
     @jit
     def _rhs(par, sq, q, code, vm, held, fi, t, y, out):
@@ -578,6 +658,14 @@ if HAVE_NUMBA:
             return wd
         return v - wd  # E_DCREST
 
+    @jit_inline
+    def _gkv(kind, par, u, v, w, wd):
+        """The Kelvin-Voigt force's zero as an event, ``+/- (K delta + C delta') - EPS_GAP K
+        d`` (``E_KVON`` +, ``E_KVOFF`` -), at ``(u, u', w, w')``; inlined into the step loop
+        (an array argument of a call is reference-counted at every step)."""
+        r = par[_KKV] * (u - par[_D] - w) + par[_CKV] * (v - wd)
+        return (r if kind == E_KVON else -r) - EPS_GAP * par[_KKV] * par[_D]
+
     @jit
     def _event(kind, par, sq, q, code, vm, inside, uh, held, fi, t, y, tmp):
         """Value of event function ``kind`` at ``(t, y)`` (zero on the event surface)."""
@@ -585,9 +673,8 @@ if HAVE_NUMBA:
             P = _pforce(par, q, code, vm, uh, 0.0, y[2], y[3])
             r = _mforce(par, sq, _acc(fi, t), uh, 0.0, P)
             return r if kind == E_RELEASE else r + par[_LREL]
-        if kind == E_KVON or kind == E_KVOFF:  # +/- (K delta + C delta') - EPS_GAP K d
-            r = par[_KKV] * (y[0] - par[_D] - y[2]) + par[_CKV] * (y[1] - y[3])
-            return (r if kind == E_KVON else -r) - EPS_GAP * par[_KKV] * par[_D]
+        if kind == E_KVON or kind == E_KVOFF:
+            return _gkv(kind, par, y[0], y[1], y[2], y[3])
         if kind != E_PDOT:
             return _gstate(kind, par, inside, y[0], y[1], y[2], y[3])
         # E_PDOT: rate of the contact force, dP/dt = P_delta delta' + P_rate delta''
@@ -667,18 +754,20 @@ if HAVE_NUMBA:
     @jit
     def _ev_at(kind, ctx, dense, t, ys, tmp):
         """Event ``kind`` at ``t`` on the step's dense output; ``ctx = (par, sq, q, code,
-        vm, inside, uh, held, fi)``, ``dense = (F, y_old, t_old, h)``."""
+        vm, inside, uh, held, fi)``, ``dense = (F, y_old, t_old, h, scratch)`` (``scratch``:
+        8 floats of the root search's own, :func:`_brent`)."""
         par, sq, q, code, vm, inside, uh, held, fi = ctx
-        F, y_old, t_old, h = dense
+        F, y_old, t_old, h, _ = dense
         _dense_eval(F, y_old, t_old, h, t, ys)
         return _event(kind, par, sq, q, code, vm, inside, uh, held, fi, t, ys, tmp)
 
     @jit
     def _brent(kind, ctx, dense, a, b, fa, fb):
         """Root of an event on the dense output in ``[a, b]`` (Brent, scipy's ``brentq`` with
-        ``xtol = rtol = 4 eps``, as ``solve_ivp``); ``ctx``, ``dense`` as :func:`_ev_at`."""
-        ys = np.empty(4)
-        tmp = np.empty(4)
+        ``xtol = rtol = 4 eps``, as ``solve_ivp``); ``ctx``, ``dense`` as :func:`_ev_at` (its
+        state and right-hand side in ``dense``'s scratch: nothing allocated a root)."""
+        ys = dense[4][:4]
+        tmp = dense[4][4:]
         xtol = 4.0 * 2.220446049250313e-16
         rtol = xtol
         xpre = a
@@ -1593,6 +1682,13 @@ if HAVE_NUMBA:
         cw[pos, _CW_RK] = kind
         return nr + 1
 
+    @jit_inline
+    def _root8(x):
+        """``x^(1/8)`` for ``x > 0`` as three square roots (each correctly rounded: within ~2
+        ulp of ``x ** 0.125``, a third of a ``pow`` on the step loop's chain): the step
+        control's factor ``err^(-1/8)``, DOP853's order 8."""
+        return math.sqrt(math.sqrt(math.sqrt(x)))
+
     @jit
     def _rms(x, scale):
         s = 0.0
@@ -1609,9 +1705,12 @@ if HAVE_NUMBA:
         length = abs(t_bound - t0)
         if length == 0.0:
             return 0.0
-        scale = np.empty(4)
-        for k in range(4):
-            scale[k] = atol[k] + abs(y0[k]) * rtol
+        scale = (
+            atol[0] + abs(y0[0]) * rtol,
+            atol[1] + abs(y0[1]) * rtol,
+            atol[2] + abs(y0[2]) * rtol,
+            atol[3] + abs(y0[3]) * rtol,
+        )
         d0 = _rms(y0, scale)
         d1 = _rms(f0, scale)
         h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
@@ -1628,7 +1727,7 @@ if HAVE_NUMBA:
             h1 = (0.01 / max(d1, d2)) ** (1.0 / 8.0)
         return min(100.0 * h0, h1, length, max_step)
 
-    @jit
+    @jit_inline
     def _step(
         par,
         sq,
@@ -1667,6 +1766,17 @@ if HAVE_NUMBA:
         y1 = y[1]
         y2 = y[2]
         y3 = y[3]
+        # the forcing's phase at the start, rotated to each stage by the small angle of its node
+        # (:func:`_acc` with ``sin(th + w c h) = s0 cos(w c h) + c0 sin(w c h)``), and the film's
+        # reference (:func:`_csq_near`): no sine nor power a stage
+        xs = t - fi[0]
+        s0 = 0.0
+        c0 = 0.0
+        if fi[3] != 0.0:
+            th = fi[5] * xs + fi[4]
+            s0 = math.sin(th)
+            c0 = math.cos(th)
+        hs, fref = _film_ref(par, y0)
         while True:
             if h_abs < min_step:
                 return False, t, h_abs
@@ -1675,6 +1785,9 @@ if HAVE_NUMBA:
                 t_new = t_bound
             h = t_new - t
             h_abs = abs(h)
+            hv = h * y1
+            hw = h * y3
+            hh = h * h
             K[0, 0] = f[0]
             K[0, 1] = f[1]
             K[0, 2] = f[2]
@@ -1684,19 +1797,46 @@ if HAVE_NUMBA:
                 a1 = 0.0
                 a2 = 0.0
                 a3 = 0.0
-                for j in range(st):
-                    c = _A[st, j]
-                    if c != 0.0:
-                        a0 += K[j, 0] * c
-                        a1 += K[j, 1] * c
+                # fused multiply-adds (:mod:`gswitch.fma`), the tableau's zeros not tested (0 k
+                # adds exactly nothing). Not held, a stage's displacement in Nystrom form, ``c h
+                # v + h^2 sum (A A)_j a_j`` (``sum_j A_j = c``; the same as ``h sum A_j v_j`` in
+                # exact arithmetic): it depends on the accelerations before the last stage's
+                # only, so the film's coefficient and the law's force at this stage's position
+                # overlap the last stage's velocity
+                if held:
+                    for j in range(st):
+                        c = _A[st, j]
+                        a0 = _fma(K[j, 0], c, a0)
+                        a1 = _fma(K[j, 1], c, a1)
+                        a2 = _fma(K[j, 2], c, a2)
+                        a3 = _fma(K[j, 3], c, a3)
+                    n0 = _fma(a0, h, y0)
+                    n2 = _fma(a2, h, y2)
+                else:
+                    for j in range(st - 1):
+                        c = _A[st, j]
+                        cc = _AA[st, j]
+                        a0 = _fma(K[j, 1], cc, a0)
+                        a1 = _fma(K[j, 1], c, a1)
                         if not two:
-                            a2 += K[j, 2] * c
-                            a3 += K[j, 3] * c
-                n0 = y0 + a0 * h
-                n1 = y1 + a1 * h
-                n2 = y2 + a2 * h
-                n3 = y3 + a3 * h
-                r = _rhs4(par, sq, q, code, vm, held, fi, t + _CC[st] * h, n0, n1, n2, n3)
+                            a2 = _fma(K[j, 3], cc, a2)
+                            a3 = _fma(K[j, 3], c, a3)
+                    c = _A[st, st - 1]
+                    a1 = _fma(K[st - 1, 1], c, a1)
+                    n0 = y0 + _fma(_CC[st], hv, hh * a0)
+                    n2 = y2
+                    if not two:
+                        a3 = _fma(K[st - 1, 3], c, a3)
+                        n2 = y2 + _fma(_CC[st], hw, hh * a2)
+                n1 = _fma(a1, h, y1)
+                n3 = _fma(a3, h, y3)
+                ch = _CC[st] * h
+                acc = fi[1] + fi[2] * (xs + ch)
+                if fi[3] != 0.0:
+                    sx, cx = _sincos_small(fi[5] * ch)
+                    acc += fi[3] * (s0 * cx + c0 * sx)
+                cf = _csq_near(par, sq, n0, hs, fref)
+                r = _rhs_ac(par, q, code, vm, held, acc, cf, n0, n1, n2, n3)
                 K[st, 0] = r[0]
                 K[st, 1] = r[1]
                 K[st, 2] = r[2]
@@ -1710,8 +1850,8 @@ if HAVE_NUMBA:
                 a5 = 0.0
                 a3 = 0.0
                 for j in range(_N_ST + 1):
-                    a5 += K[j, k] * _E5[j]
-                    a3 += K[j, k] * _E3[j]
+                    a5 = _fma(K[j, k], _E5[j], a5)
+                    a3 = _fma(K[j, k], _E3[j], a3)
                 a5 /= sc
                 a3 /= sc
                 e5 += a5 * a5
@@ -1724,7 +1864,7 @@ if HAVE_NUMBA:
                 if err == 0.0:
                     factor = 10.0
                 else:
-                    factor = min(10.0, 0.9 * err ** (-1.0 / 8.0))
+                    factor = min(10.0, 0.9 / _root8(err))
                 if rejected:
                     factor = min(1.0, factor)
                 y_new[0] = n0
@@ -1736,7 +1876,7 @@ if HAVE_NUMBA:
                 f_new[2] = r[2]
                 f_new[3] = r[3]
                 return True, t_new, h_abs * factor
-            h_abs *= max(0.2, 0.9 * err ** (-1.0 / 8.0))
+            h_abs *= max(0.2, 0.9 / _root8(err))
             rejected = True
 
     @jit
@@ -1755,12 +1895,37 @@ if HAVE_NUMBA:
         of its cases: ``atol``, the state ``y``, the piece ``fc``, the stages ``K``, the dense
         output ``F``, ``f, y_new, f_new, ytmp, tmp, ys``, the events ``g_old, g_new,
         active``, the roots ``rt, rk``, :func:`_cf_search`'s work array ``cw`` (the
-        ``_CW_*`` columns) and a perforated film's table ``sq`` (:func:`_sq_build`)."""
+        ``_CW_*`` columns), :func:`_brent`'s scratch and a perforated film's table ``sq``
+        (:func:`_sq_build`)."""
         v4 = (np.empty(4), np.zeros(4), np.zeros(6), np.empty((16, 4)), np.empty((7, 4)))
         v4 = v4 + (np.empty(4), np.empty(4), np.empty(4), np.empty(4), np.empty(4), np.empty(4))
         v4 = v4 + (np.empty(_NEVI), np.empty(_NEVI), np.zeros(_NEVI, np.bool_), np.empty(16))
         sq = np.zeros((_SQ_NI + 1, _SQ_N + 1))  # a perforated film's table (:func:`_sq_build`)
-        return v4 + (np.empty(16, np.int64), np.zeros((_CW_REC + 1, 16)), sq)
+        return v4 + (np.empty(16, np.int64), np.zeros((_CW_REC + 1, 16)), np.empty(8), sq)
+
+    @jit_inline
+    def _views(w):
+        """The work arrays ``w`` (:func:`_work`'s first 18) as :func:`_unowned` views."""
+        return (
+            _unowned(w[0]),
+            _unowned(w[1]),
+            _unowned(w[2]),
+            _unowned(w[3]),
+            _unowned(w[4]),
+            _unowned(w[5]),
+            _unowned(w[6]),
+            _unowned(w[7]),
+            _unowned(w[8]),
+            _unowned(w[9]),
+            _unowned(w[10]),
+            _unowned(w[11]),
+            _unowned(w[12]),
+            _unowned(w[13]),
+            _unowned(w[14]),
+            _unowned(w[15]),
+            _unowned(w[16]),
+            _unowned(w[17]),
+        )
 
     @jit
     def _case(idx, P, Q, E, CF, cfg, lam, V, Vi, TE, OF, OI, CON, COFF, HIST, wa):
@@ -1779,18 +1944,20 @@ if HAVE_NUMBA:
         nov = 0
         for row in range(idx.shape[0]):
             ic = idx[row]
-            par = P[ic]
-            q = Q[ic]
-            edges = E[ic]
-            coef = CF[ic]
-            te = TE[ic] if record else empty
-            hist = HIST[ic] if record else empty2
-            of = OF[row]
-            oi = OI[row]
-            con = CON[row]
-            coff = COFF[row]
-            L = lam[ic]
-            R = Vi[ic]
+            # the case's rows as views that are not reference-counted (:func:`_unowned`; the
+            # batch's arrays own them)
+            par = _unowned(P[ic])
+            q = _unowned(Q[ic])
+            edges = _unowned(E[ic])
+            coef = _unowned(CF[ic])
+            te = _unowned(TE[ic] if record else empty)
+            hist = _unowned(HIST[ic] if record else empty2)
+            of = _unowned(OF[row])
+            oi = _unowned(OI[row])
+            con = _unowned(CON[row])
+            coff = _unowned(COFF[row])
+            L = _unowned(lam[ic])
+            R = _unowned(Vi[ic])
             MD = (
                 (L[0], L[1], L[2], L[3]),
                 (V[ic, 0, 0], V[ic, 0, 1], V[ic, 0, 2], V[ic, 0, 3]),
@@ -1822,8 +1989,13 @@ if HAVE_NUMBA:
             hz = par[_HZ]
             if early or not math.isfinite(hz):
                 hz = min(hz, pulse_end + 2.0 * (2.0 * math.pi / wn))
-            atol, y, fc, K, F, f, y_new, f_new, ytmp, tmp, ys, g_old, g_new = wa[:13]
-            active, rt, rk, cw, sqt = wa[13:]
+            # the work arrays as views that are not reference-counted (the batch's tuple owns
+            # them): the step loop hands them to its helpers at every step, and each reference
+            # count is an atomic operation
+            work = _views(wa)
+            atol, y, fc, K, F, f, y_new, f_new, ytmp, tmp, ys, g_old, g_new = work[:13]
+            active, rt, rk, cw, bw = work[13:]
+            sqt = wa[18]
             _sq_key(par, sqt)
             sq = sqt.ctypes.data  # the table's address (:func:`_csq`)
             # reference scales: the fastest rate of the case
@@ -2165,6 +2337,8 @@ if HAVE_NUMBA:
                                     f_new[2],
                                     f_new[3],
                                 )
+                            elif e == E_KVON or e == E_KVOFF:
+                                g_new[e] = _gkv(e, pt, n0, n1, n2, n3)
                             elif e == E_RELEASE or e == E_PULL or e >= _NEV:
                                 g_new[e] = _event(
                                     e,
@@ -2216,7 +2390,7 @@ if HAVE_NUMBA:
                                     )
                                     have_dense = True
                                 ctx = (pt, sq, qt, cb, vm, inside, uh, is_held, fi)
-                                dense = (F, y, t, h)
+                                dense = (F, y, t, h, bw)
                                 tr = _brent(e, ctx, dense, t, t_new, ga, gb)
                                 nr = _insert(rt, rk, nr, tr, e)
                         # the first terminal root ends the segment
@@ -2258,7 +2432,7 @@ if HAVE_NUMBA:
                                         hit, pt, sq, qt, cb, vm, inside, uh, False, fi, tq, ys, tmp
                                     )
                                     ctx = (pt, sq, qt, cb, vm, inside, uh, False, fi)
-                                    dense = (F, y, t, h)
+                                    dense = (F, y, t, h, bw)
                                     tr = _brent(hit, ctx, dense, t, tq, ga, gb)
                                 else:
                                     tr = t
@@ -2290,7 +2464,7 @@ if HAVE_NUMBA:
                                 )
                                 have_dense = True
                             ctx = (pt, sq, qt, cb, vm, inside, uh, is_held, fi)
-                            dense = (F, y, t, h)
+                            dense = (F, y, t, h, bw)
                             tq = _brent(E_DCREST, ctx, dense, t, t_new, y[1] - y[3], n1 - n3)
                             if tq < t_stop:
                                 gq = _ev_at(E_GAP, ctx, dense, tq, ys, tmp)
@@ -2528,17 +2702,19 @@ def _params(inp: ExtendedInput, atol: float) -> np.ndarray:
     base = (b.mass, b.stiffness, b.damping, b.gap, b.preload, b.gain, b.back_stop)
     cols = dict(zip((_M, _K, _C, _D, _F0, _GAIN, _STOP), base, strict=True))
     cols.update({_ME: 1.0, _BG: np.inf, _USNAP: np.inf, _LPOS: np.inf, _LREL: np.inf})
-    cols.update({_HZ: b.horizon, _ATOL: atol})
+    cols.update({_HZ: b.horizon, _ATOL: atol, _IM: 1.0 / b.mass, _IME: 1.0})
     e = inp.electrode
     if e is not None:
         keys = ("mass", "stiffness", "damping", "gain")
         cols.update(zip((_ME, _KE, _CE, _GE), (e[k] for k in keys), strict=True))
+        cols[_IME] = 1.0 / e["mass"]
         cols[_HAS_E] = 1.0
     s = inp.squeeze
     if s is not None:
         keys = ("thickness", "viscosity", "mean_free_path")
         cols.update(zip((_H0, _MU, _LAMBDA), (s[k] for k in keys), strict=True))
         cols.update({_HAS_SQ: 1.0, _RAREFIED: float(s["rarefaction"])})
+        cols[_VB] = veijola_scale(s["mean_free_path"])
         if s["geometry"] == "perforated":
             cell, hole = perforated_cell(s["hole_radius"], s["pitch"], s["plate_thickness"])
             cols.update({_PSHORT: np.minimum(s["length"], s["width"]), _PPITCH: s["pitch"]})
