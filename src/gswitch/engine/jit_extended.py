@@ -628,6 +628,36 @@ if HAVE_NUMBA:
         the stages' loop); ``fi`` the piece's forcing (:func:`_forcing`)."""
         return _rhs_ac(par, q, code, vm, held, _acc(fi, t), _csq(par, sq, u), u, v, w, wd)
 
+    @jit_inline
+    def _step_ref(par, fi, t, u):
+        """What a step's stages take from its start ``(t, u)``: the time into the forcing
+        piece ``xs``, the sine and cosine of its phase there (:func:`_rhs_near`) and the film's
+        reference (:func:`_film_ref`): ``(xs, s0, c0, hs, fref)``."""
+        xs = t - fi[0]
+        s0 = 0.0
+        c0 = 0.0
+        if fi[3] != 0.0:
+            th = fi[5] * xs + fi[4]
+            s0 = math.sin(th)
+            c0 = math.cos(th)
+        hs, fref = _film_ref(par, u)
+        return xs, s0, c0, hs, fref
+
+    @jit_inline
+    def _rhs_near(par, sq, q, code, vm, held, fi, sr, ch, u, v, w, wd):
+        """:func:`_rhs4` at a stage ``ch = c h`` [s] after a step's start, from its references
+        ``sr`` (:func:`_step_ref`): the forcing's phase rotated by the small angle ``w ch``
+        (``sin(th + w ch) = s0 cos(w ch) + c0 sin(w ch)``, :func:`gswitch.engine.jit.
+        sincos_small`) and the film's coefficient about the start (:func:`_csq_near`): no sine
+        nor power a stage."""
+        xs, s0, c0, hs, fref = sr
+        acc = fi[1] + fi[2] * (xs + ch)
+        if fi[3] != 0.0:
+            sx, cx = _sincos_small(fi[5] * ch)
+            acc += fi[3] * (s0 * cx + c0 * sx)
+        cf = _csq_near(par, sq, u, hs, fref)
+        return _rhs_ac(par, q, code, vm, held, acc, cf, u, v, w, wd)
+
     @jit
     def _rhs(par, sq, q, code, vm, held, fi, t, y, out):
         """:func:`_rhs4` on the state array ``y`` into ``out``."""
@@ -711,7 +741,7 @@ if HAVE_NUMBA:
             ) / (2 * dv)
         return gu * f0 + gv * f1 - gu * f2 - gv * f3
 
-    @jit
+    @jit_inline
     def _dense_eval(F, y_old, t_old, h, t, out):
         """DOP853's 7th-order dense output at ``t`` (scipy's ``Dop853DenseOutput``)."""
         x = (t - t_old) / h
@@ -727,14 +757,22 @@ if HAVE_NUMBA:
 
     @jit
     def _stages(par, sq, q, code, vm, held, fi, t, h, y, K, ytmp, s0, s1):
-        """Stages ``s0 .. s1 - 1`` of DOP853's tableau from ``(t, y)`` over ``h`` into ``K``."""
+        """Stages ``s0 .. s1 - 1`` of DOP853's tableau from ``(t, y)`` over ``h`` into ``K``
+        (the right-hand side as the step's, :func:`_rhs_near`)."""
+        sr = _step_ref(par, fi, t, y[0])
         for s in range(s0, s1):
             for k in range(4):
                 acc = 0.0
                 for j in range(s):
                     acc += K[j, k] * _A[s, j]
                 ytmp[k] = y[k] + acc * h
-            _rhs(par, sq, q, code, vm, held, fi, t + _CC[s] * h, ytmp, K[s])
+            r = _rhs_near(
+                par, sq, q, code, vm, held, fi, sr, _CC[s] * h, ytmp[0], ytmp[1], ytmp[2], ytmp[3]
+            )
+            K[s, 0] = r[0]
+            K[s, 1] = r[1]
+            K[s, 2] = r[2]
+            K[s, 3] = r[3]
 
     @jit
     def _dense_build(par, sq, q, code, vm, held, fi, t_old, h, y_old, y_new, f_new, K, F, ytmp):
@@ -751,7 +789,7 @@ if HAVE_NUMBA:
                     acc += _DD[r, j] * K[j, k]
                 F[3 + r, k] = h * acc
 
-    @jit
+    @jit_inline
     def _ev_at(kind, ctx, dense, t, ys, tmp):
         """Event ``kind`` at ``t`` on the step's dense output; ``ctx = (par, sq, q, code,
         vm, inside, uh, held, fi)``, ``dense = (F, y_old, t_old, h, scratch)`` (``scratch``:
@@ -759,7 +797,11 @@ if HAVE_NUMBA:
         par, sq, q, code, vm, inside, uh, held, fi = ctx
         F, y_old, t_old, h, _ = dense
         _dense_eval(F, y_old, t_old, h, t, ys)
-        return _event(kind, par, sq, q, code, vm, inside, uh, held, fi, t, ys, tmp)
+        if kind == E_RELEASE or kind == E_PULL or kind == E_PDOT:
+            return _event(kind, par, sq, q, code, vm, inside, uh, held, fi, t, ys, tmp)
+        if kind == E_KVON or kind == E_KVOFF:
+            return _gkv(kind, par, ys[0], ys[1], ys[2], ys[3])
+        return _gstate(kind, par, inside, ys[0], ys[1], ys[2], ys[3])
 
     @jit
     def _brent(kind, ctx, dense, a, b, fa, fb):
@@ -1766,17 +1808,7 @@ if HAVE_NUMBA:
         y1 = y[1]
         y2 = y[2]
         y3 = y[3]
-        # the forcing's phase at the start, rotated to each stage by the small angle of its node
-        # (:func:`_acc` with ``sin(th + w c h) = s0 cos(w c h) + c0 sin(w c h)``), and the film's
-        # reference (:func:`_csq_near`): no sine nor power a stage
-        xs = t - fi[0]
-        s0 = 0.0
-        c0 = 0.0
-        if fi[3] != 0.0:
-            th = fi[5] * xs + fi[4]
-            s0 = math.sin(th)
-            c0 = math.cos(th)
-        hs, fref = _film_ref(par, y0)
+        sr = _step_ref(par, fi, t, y0)  # the stages' references (:func:`_rhs_near`)
         while True:
             if h_abs < min_step:
                 return False, t, h_abs
@@ -1830,13 +1862,7 @@ if HAVE_NUMBA:
                         n2 = y2 + _fma(_CC[st], hw, hh * a2)
                 n1 = _fma(a1, h, y1)
                 n3 = _fma(a3, h, y3)
-                ch = _CC[st] * h
-                acc = fi[1] + fi[2] * (xs + ch)
-                if fi[3] != 0.0:
-                    sx, cx = _sincos_small(fi[5] * ch)
-                    acc += fi[3] * (s0 * cx + c0 * sx)
-                cf = _csq_near(par, sq, n0, hs, fref)
-                r = _rhs_ac(par, q, code, vm, held, acc, cf, n0, n1, n2, n3)
+                r = _rhs_near(par, sq, q, code, vm, held, fi, sr, _CC[st] * h, n0, n1, n2, n3)
                 K[st, 0] = r[0]
                 K[st, 1] = r[1]
                 K[st, 2] = r[2]
