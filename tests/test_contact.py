@@ -200,14 +200,17 @@ def test_power_series_outside_its_exponent_range_is_never_used():
 def test_power_near_is_within_a_few_ulp_of_the_power(e):
     # the compiled series (fused multiply-adds) about pen0, with x = (pen - pen0) / pen0 as
     # the engine forms it (the increment times 1 / pen0): within 4 ulp of pen0^e (pen/pen0)^e
-    # (exact, mpmath) relative to the reference's own pen0^e; outside the radius the exact
-    # power, or NaN if asked for the series only
+    # (exact, mpmath) relative to the reference's own pen0^e; outside the radius the anchors'
+    # table (within 5 ulp, the rounding of 1 + x included), outside its reach the exact power,
+    # or NaN if asked for the series and the table only
     import mpmath
 
     from gswitch import contact
 
     contact.compiled()
     cs = contact.power_series(e)
+    T = np.full(2 + contact.POWER_TABLE, np.nan)
+    contact.power_table(e, cs, T, 2)
     X = cs[0]
     rng = np.random.default_rng(7)
     mpmath.mp.dps = 40
@@ -220,18 +223,76 @@ def test_power_near_is_within_a_few_ulp_of_the_power(e):
         x = du * ref[0]
         if abs(x) > X:
             continue
-        pe = contact.power_near(pen, x, ref, cs, True)
+        pe = contact.power_near(pen, x, ref, cs, T, 2, True)
         exact = mpmath.mpf(ref[1]) * (mpmath.mpf(pen) / mpmath.mpf(pen0)) ** e
         worst = max(worst, float(abs(mpmath.mpf(pe) / exact - 1)))
     assert worst <= 4 * 2.0**-52
+    worst = 0.0
+    for _ in range(400):  # outside the radius: the anchors' table, ratios 2^-8 ... 2^8
+        pen0 = 10.0 ** rng.uniform(-12.0, -3.0)
+        ref = contact.power_ref(pen0, cs)
+        pen = pen0 * 2.0 ** rng.uniform(-7.9, 7.9)
+        x = (pen - pen0) * ref[0]
+        if abs(x) <= X:
+            continue
+        pe = contact.power_near(pen, x, ref, cs, T, 2, False)
+        exact = mpmath.mpf(ref[1]) * (1 + mpmath.mpf(x)) ** e
+        worst = max(worst, float(abs(mpmath.mpf(pe) / exact - 1)))
+    assert worst <= (3 + e / 2) * 2.0**-52
     # and the reference is the law's power (exp(e ln pen0)) within |e ln pen0| ulp
     pen0 = 3.7e-7
     ref = contact.power_ref(pen0, cs)
     assert abs(ref[1] / float(mpmath.mpf(pen0) ** e) - 1) <= abs(e * np.log(pen0)) * 2.0**-52
-    pen = pen0 * (1.0 + 2.0 * X)
+    pen = pen0 * 300.0  # beyond the table's reach
     x = (pen - pen0) * ref[0]
-    assert contact.power_near(pen, x, ref, cs, True) == contact._power(pen, e)
-    assert np.isnan(contact.power_near(pen, x, ref, cs, False))
-    # no reference (pen0 <= 0): never the series
+    assert contact.power_near(pen, x, ref, cs, T, 2, True) == contact._power(pen, e)
+    assert np.isnan(contact.power_near(pen, x, ref, cs, T, 2, False))
+    # no reference (pen0 <= 0): never the series nor the table
     ref0 = contact.power_ref(0.0, cs)
-    assert contact.power_near(1e-7, 1e-7 * ref0[0], ref0, cs, True) == contact._power(1e-7, e)
+    assert contact.power_near(1e-7, 1e-7 * ref0[0], ref0, cs, T, 2, True) == contact._power(1e-7, e)
+
+
+@pytest.mark.parametrize("e", [0.5, 1.2, 1.5, 2.2, 2.5, 3.0, 10.0])
+def test_power_far_is_within_a_few_ulp_of_the_power(e):
+    # the anchors' table: pe0 r^e within 3 ulp of the exact (mpmath) on ratios 2^-8 ... 2^8,
+    # in Python and compiled the same bits; NaN outside (and for r <= 0, NaN, inf)
+    import mpmath
+
+    from gswitch import contact
+
+    cs = contact.power_series(e)
+    assert cs[0] >= 1.0 / 33.0  # the anchors' reach lies inside the series' radius
+    T = np.full(contact.POWER_TABLE, np.nan)
+    contact.power_table(e, cs, T, 0)
+    assert T[0] == e
+    rng = np.random.default_rng(11)
+    mpmath.mp.dps = 40
+    rs = np.concatenate(
+        [2.0 ** rng.uniform(-8.0, 8.0, 300), [2.0**-8, 1.0, 1.0625, 2.0 - 2.0**-52]]
+    )
+    got = []
+    for r in rs:
+        pe0 = 10.0 ** rng.uniform(-30.0, -5.0)
+        pe = contact.power_far(float(r), pe0, cs, T, 0)
+        got.append(pe)
+        exact = mpmath.mpf(pe0) * mpmath.mpf(float(r)) ** e
+        assert abs(mpmath.mpf(pe) / exact - 1) <= 3 * 2.0**-52
+    for r in (2.0**8, 2.0**-8 * (1 - 2.0**-53), 0.0, -1.0, np.inf, np.nan):
+        assert np.isnan(contact.power_far(float(r), 1.0, cs, T, 0))
+    contact.compiled()
+    pe0 = 1e-20
+    assert [contact.power_far(float(r), pe0, cs, T, 0) for r in rs[:20]] == [
+        contact.power_far.py_func(float(r), pe0, cs, T, 0) for r in rs[:20]
+    ]
+
+
+def test_power_table_is_never_used_outside_the_series_radius():
+    # an exponent whose series' radius is below the anchors' reach (1/33): NaN table
+    from gswitch import contact
+
+    cs = contact.power_series(15.0)
+    assert cs[0] < 1.0 / 33.0
+    T = np.zeros(contact.POWER_TABLE)
+    contact.power_table(15.0, cs, T, 0)
+    assert T[0] == 15.0 and np.isnan(T[1:]).all()
+    assert np.isnan(contact.power_far(1.5, 1.0, cs, T, 0))

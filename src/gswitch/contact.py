@@ -155,21 +155,24 @@ def power_ref_at(pen0, pe0, cs):
     )
 
 
-def power_near(pen, x, ref, cs, exact):
+def power_near(pen, x, ref, cs, T, o, exact):
     """``pen^e`` [m^e] for ``pen > 0`` near the reference ``ref = power_ref(pen0, cs)``:
     ``pen0^e (1 + x)^e``, ``x = (pen - pen0) / pen0`` [-] (the caller's, from the increment
     ``pen - pen0`` times ``1 / pen0``: within ~2 ulp of itself), by the series ``cs =
     power_series(e)`` where ``|x| <= X`` (Estrin's scheme: a latency of ~4 fused
-    multiply-adds, against the ``log`` and ``exp`` of :func:`_power`), else :func:`_power`
-    if ``exact``, NaN if not (a caller that has the series only: no call of ``log, exp`` in
-    its code, so none of its registers saved around one).
+    multiply-adds, against the ``log`` and ``exp`` of :func:`_power`), else by the anchors'
+    table ``T[o:]`` (:func:`power_far` of ``1 + x``: no ``log, exp`` either) where the ratio
+    ``1 + x`` lies in its range, else :func:`_power` if ``exact``, NaN if not (a caller that
+    has the series only: no call of ``log, exp`` in its code, so none of its registers saved
+    around one).
 
     Its multiply-adds are fused (:func:`gswitch.fma.fma`, rounded once). Error for
     ``|x| <= X <= 1/8``: ``x``'s own ~2 ulp move ``(1 + x)^e`` by ``< e |x| 2^-51 / (1 - X)``
     relative (0.3 ulp at ``e = 2.2``, ``X = 0.069``); the truncation is below half an ulp
     (:func:`power_series`); the sum's roundings (its terms past the first are at most ``|e x|
     + ...`` of it) and the scaled coefficients' are a few ulp: within a few ulp of ``pen0^e
-    (pen / pen0)^e``, with the reference's own error (``_power``: ``|e ln pen0|`` ulp)."""
+    (pen / pen0)^e``, with the reference's own error (``_power``: ``|e ln pen0|`` ulp). The
+    table's error: :func:`power_far`, with the rounding of ``1 + x`` (``e / 2`` ulp)."""
     if abs(x) <= cs[0]:
         x2 = x * x
         x4 = x2 * x2
@@ -182,9 +185,70 @@ def power_near(pen, x, ref, cs, exact):
         b1 = fma(a3, x2, a2)
         b2 = fma(ref[11], x2, a4)
         return fma(b2, x4 * x4, fma(b1, x4, b0))
+    pf = power_far(1.0 + x, ref[1], cs, T, o)
+    if pf == pf:
+        return pf
     if exact:
         return _power(pen, cs[1])
     return math.nan
+
+
+#: Entries of a power table (:func:`power_table`): the exponent, the powers of the anchors'
+#: binary exponents ``2^E``, ``-8 <= E < 8``, and of their mantissas ``1 + (k + 1/2) / 16``.
+POWER_TABLE = 33
+# 1 / (1 + (k + 1/2) / 16): the anchors' mantissas' reciprocals (each rounded once)
+_TAB_INV = np.array([32.0 / (33.0 + 2.0 * k) for k in range(16)])
+# the anchors' reach: |y| <= (1/32) / (33/32) = 1/33, and fl(1/mid) adds at most an ulp
+_TAB_REACH = (1.0 / 33.0) * (1.0 + 2.0**-52)
+
+
+def power_table(e, cs, T, o):
+    """Fill the anchors' table of :func:`power_far` for the exponent ``e`` [-] (``cs`` its
+    :func:`power_series`) into ``T[o : o + POWER_TABLE]``: ``T[o] = e``, ``T[o + 1 + i] =
+    (2^(i - 8))^e`` and ``T[o + 17 + k] = (1 + (k + 1/2) / 16)^e`` for ``i, k < 16``, each by
+    the C library's ``pow`` (glibc: within 0.52 ulp). The anchors reach ``|y| <= 1/33``
+    (:func:`power_far`); where the series' radius ``X`` is smaller (exponents outside about
+    ``-0.7 ... 12``) the powers are NaN: the table is never used."""
+    ok = cs[0] >= _TAB_REACH
+    T[o] = e
+    for i in range(16):
+        T[o + 1 + i] = math.pow(2.0 ** (i - 8), e) if ok else math.nan
+        T[o + 17 + i] = math.pow((33.0 + 2.0 * i) / 32.0, e) if ok else math.nan
+
+
+def power_far(r, pe0, cs, T, o):
+    """``pe0 r^e`` for a ratio ``2^-8 <= r < 2^8`` [-] by the anchors' table ``T[o:]``
+    (:func:`power_table` of the exponent ``e``, ``cs`` its :func:`power_series`), NaN outside
+    (or where the table is NaN): no ``log, exp``.
+
+    ``r = 2^E m``, ``1 <= m < 2`` (its bits: ``E`` and the leading 4 bits ``k`` of ``m`` name
+    the anchor ``a = 2^E mid``, ``mid = 1 + (k + 1/2) / 16``); ``r^e = (2^E)^e mid^e (1 +
+    y)^e``, ``y = (m - mid) / mid``: ``m - mid`` is exact (Sterbenz) and at most 1/32, so
+    ``|y| <= 1/33`` (times ``1 + 2^-53`` from the rounded ``1 / mid``), inside the series'
+    radius (``power_table`` checks ``X >= 1/33``): its truncation is below half an ulp
+    (:func:`power_series`). Error: the two table powers (0.52 ulp each) and the products
+    ``pe0 (2^E)^e mid^e`` (1 ulp), ``y``'s own rounding (``e |y|`` of an ulp), the series'
+    sum (Estrin, fused: ~``|e y|`` of an ulp past its first term) and the last multiply-add:
+    within ~3 ulp of ``pe0 r^e`` (tested against mpmath)."""
+    b = np.float64(r).view(np.int64)
+    j = (b >> 48) - ((1023 - 8) << 4)  # 16 (E + 8) + k, for 2^-8 <= r < 2^8 in [0, 256)
+    if j < 0 or j >= 256:
+        return math.nan
+    k = j & 15
+    m = np.int64((b & 0x000FFFFFFFFFFFFF) | 0x3FF0000000000000).view(np.float64)
+    y = (m - (33.0 + 2.0 * k) * 0.03125) * _TAB_INV[k]
+    p = pe0 * T[o + 1 + (j >> 4)] * T[o + 17 + k]
+    y2 = y * y
+    y4 = y2 * y2
+    a0 = fma(cs[2], y, cs[1])
+    a1 = fma(cs[4], y, cs[3])
+    a2 = fma(cs[6], y, cs[5])
+    a3 = fma(cs[8], y, cs[7])
+    a4 = fma(cs[10], y, cs[9])
+    b0 = fma(a1, y2, a0)
+    b1 = fma(a3, y2, a2)
+    s = fma(a4, y4 * y4, fma(b1, y4, b0))  # (1 + y)^e = 1 + y s
+    return fma(p, y * s, p)
 
 
 def _impact_at(q, pen, dv, pe):
@@ -237,18 +301,18 @@ def law_force_raw(code, q, pen, dv, vm):
     return 0.0
 
 
-def law_force_raw_near(code, q, pen, x, dv, vm, ref, cs, exact):
+def law_force_raw_near(code, q, pen, x, dv, vm, ref, cs, T, o, exact):
     """:func:`law_force_raw` with the laws' power ``pen^e`` by :func:`power_near` about the
     reference ``ref`` (:func:`power_ref`; ``x = (pen - pen0) / pen0``; ``cs``:
-    :func:`power_series` of the law's exponent): the same force within a few ulp of the power,
-    for the compiled engine's stages, whose penetrations lie near the step's start (``exact``:
-    see :func:`power_near`)."""
+    :func:`power_series` of the law's exponent, ``T[o:]`` its :func:`power_table`): the same
+    force within a few ulp of the power, for the compiled engine's stages, whose penetrations
+    lie near the step's start (``exact``: see :func:`power_near`)."""
     if pen <= 0.0:
         return 0.0
     if code == 2:
-        return _impact_at(q, pen, dv, power_near(pen, x, ref, cs, exact))
+        return _impact_at(q, pen, dv, power_near(pen, x, ref, cs, T, o, exact))
     if code == 3:
-        return _hertz_hysteresis_at(q, pen, dv, vm, power_near(pen, x, ref, cs, exact))
+        return _hertz_hysteresis_at(q, pen, dv, vm, power_near(pen, x, ref, cs, T, o, exact))
     return law_force_raw(code, q, pen, dv, vm)
 
 
@@ -272,12 +336,29 @@ def law_power(code, q, pen):
     return 0.0
 
 
+def law_power_near(code, q, pen, x, ref, cs, T, o, exact):
+    """:func:`law_power` by :func:`power_near` about the reference ``ref`` (``x = (pen -
+    pen0) / pen0``, ``cs`` and ``T[o:]``: the law's :func:`power_series` and
+    :func:`power_table`; not ``exact``: NaN outside their reach), else 0."""
+    if pen > 0.0 and (code == 2 or code == 3):
+        return power_near(pen, x, ref, cs, T, o, exact)
+    return 0.0
+
+
 def law_series(code, q):
     """:func:`power_series` of the law's exponent (the laws with a power: Impact and the
     Hertz hysteresis laws), else that of exponent 1 (unused)."""
     if code == 2 or code == 3:
         return power_series(q[1])
     return power_series(1.0)
+
+
+def law_table(code, q, cs, T, o):
+    """The anchors' table of the law's power (:func:`power_table`) in ``T[o:]``, filled unless
+    it holds the law's exponent already (the laws with a power: Impact and the Hertz
+    hysteresis laws; ``cs``: :func:`law_series`)."""
+    if (code == 2 or code == 3) and not T[o] == q[1]:
+        power_table(q[1], cs, T, o)
 
 
 def law_force(code, q, pen, dv, vm):
@@ -300,6 +381,8 @@ _FORCE_FUNCTIONS = (
     "power_series",
     "power_ref_at",
     "power_ref",
+    "power_table",
+    "power_far",
     "power_near",
     "_kelvin_voigt",
     "_impact_at",
@@ -310,10 +393,15 @@ _FORCE_FUNCTIONS = (
     "law_force_raw_near",
     "law_force_raw_pe",
     "law_power",
+    "law_power_near",
     "law_series",
+    "law_table",
     "law_force",
     "_apply",
 )
+#: Inlined in numba's IR into their callers (the stages' law with its power): left to LLVM,
+#: the law call with the anchors' table stayed a call (an array argument, reference-counted).
+_INLINE = frozenset(("power_far", "power_near", "law_force_raw_near", "law_power_near"))
 _COMPILED: list[bool] = [False]
 
 
@@ -339,7 +427,8 @@ def compiled():
             register_fma()  # power_near's fused multiply-adds, compiled as llvm.fma
             space = globals()
             for name in _FORCE_FUNCTIONS:
-                space[name] = njit(cache=True, nogil=True)(space[name])
+                inline = "always" if name in _INLINE else "never"
+                space[name] = njit(cache=True, nogil=True, inline=inline)(space[name])
         _COMPILED[0] = True
     return globals()["law_force"]
 

@@ -188,9 +188,13 @@ if HAVE_NUMBA:
     law_force_raw_near = _contact.law_force_raw_near
     law_force_raw_pe = _contact.law_force_raw_pe
     law_power = _contact.law_power
+    law_power_near = _contact.law_power_near
     law_series = _contact.law_series
     power_ref = _contact.power_ref
+    POWER_TABLE = _contact.POWER_TABLE
     power_ref_at = _contact.power_ref_at
+    law_table = _contact.law_table
+    _TAB = 32  # offset of the law power's anchor table in the stage scratch (after the stages)
 
     jit = nb.njit(cache=True, fastmath=False, nogil=True)
     # small helpers taking arrays are inlined in numba's IR: a call boundary would reference-
@@ -842,12 +846,12 @@ if HAVE_NUMBA:
         return law_force(code, q, pen, dv, vm)
 
     @jit_inline
-    def _lawn(code, q, pen, x, dv, vm, raw, ref, cs, exact):
+    def _lawn(code, q, pen, x, dv, vm, raw, ref, cs, KS, exact):
         """:func:`_lawf` with the law's power about the reference ``ref`` of the step's start
         (:func:`gswitch.contact.law_force_raw_near`; ``x`` the relative change of the
-        penetration from there, ``cs`` the law's series; not ``exact``: NaN outside its
-        radius)."""
-        f = law_force_raw_near(code, q, pen, x, dv, vm, ref, cs, exact)
+        penetration from there, ``cs`` the law's series, its anchors' table in ``KS[_TAB:]``;
+        not ``exact``: NaN outside the series' and the table's reach)."""
+        f = law_force_raw_near(code, q, pen, x, dv, vm, ref, cs, KS, _TAB, exact)
         if raw or f > 0.0:
             return f
         return 0.0
@@ -897,7 +901,7 @@ if HAVE_NUMBA:
     _A28 = np.ascontiguousarray(_A8 @ _A8)  # the Nystrom form's weights of the stages
 
     @jit_inline
-    def _stage8(P, code, q, im, d, vm, tau, c, h, s0, c0, u, v, du, sv, raw, ref, cs, exact):
+    def _stage8(P, code, q, im, d, vm, tau, c, h, s0, c0, u, v, du, sv, raw, ref, cs, KS, exact):
         """One stage at ``tau + c h`` from its displacement ``du`` from ``u`` and the
         weighted sum ``sv`` of the earlier stages' accelerations: its velocity, its
         acceleration (:func:`_nlacc`, the forcing's phase by rotation from ``sin, cos`` at
@@ -908,7 +912,7 @@ if HAVE_NUMBA:
         vv = _fma(h, sv, v)
         sx, cx = _sincos_small(P[6] * c * h)
         us = u + du
-        fl = _lawn(code, q, (u - d) + du, du * ref[0], vv, vm, raw, ref, cs, exact)
+        fl = _lawn(code, q, (u - d) + du, du * ref[0], vv, vm, raw, ref, cs, KS, exact)
         f = _fma(P[3], _fma(c, h, tau), P[2])
         f = _fma(P[4], _fma(s0, cx, c0 * sx), f)
         f = _fma(P[5], _fma(c0, cx, -s0 * sx), f)
@@ -916,7 +920,7 @@ if HAVE_NUMBA:
         return vv, _fma(-fl, im, _fma(-P[1], us, f)), fl
 
     @jit_inline
-    def _dop853_body(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, exact):
+    def _dop853_body(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, pex, exact):
         """One Dormand-Prince 8(5,3) step of ``u'' = _nlacc`` from ``(u, v)`` (``a0 = u''``):
         the 8th-order state, the error estimate of each component (the 5th-order estimate
         corrected by the 3rd-order one, ``e5 |e5| / hypot(e5, e3 / 10)``, as in DOP853), the
@@ -925,9 +929,11 @@ if HAVE_NUMBA:
         largest on the clamped one (above zero: the force rises inside). ``KS``: the
         stages, kept for :func:`_dense`. The stages' law power is its series ``cs``
         (:func:`gswitch.contact.law_series`) about the start's reference ``ref``
-        (:func:`gswitch.contact.power_ref` of ``u - d``), outside its radius the exact power
-        (``exact``) or NaN (then the state and the errors are NaN: see :func:`_dop853s`); the
-        end's power is exact, and the end's reference is returned last (the next step's)."""
+        (:func:`gswitch.contact.power_ref` of ``u - d``), outside its radius the anchors' table
+        (:func:`gswitch.contact.power_far`), outside its reach the exact power (``exact``) or
+        NaN (then the state and the errors are NaN: see :func:`_dop853s`); the end's power is
+        exact if ``pex``, else by the same series or table about the start (exact outside
+        their reach), and the end's reference is returned last (the next step's)."""
         w = P[6]
         s0 = math.sin(w * tau)
         c0 = math.cos(w * tau)
@@ -951,7 +957,26 @@ if HAVE_NUMBA:
             sv = _fma(_A8[st, st - 1], KS[15 + st], sv)
             du = _fma(_C8[st], hv, hh * s2)
             ku, kv, fl = _stage8(
-                P, code, q, im, d, vm, tau, _C8[st], h, s0, c0, u, v, du, sv, raw, ref, cs, exact
+                P,
+                code,
+                q,
+                im,
+                d,
+                vm,
+                tau,
+                _C8[st],
+                h,
+                s0,
+                c0,
+                u,
+                v,
+                du,
+                sv,
+                raw,
+                ref,
+                cs,
+                KS,
+                exact,
             )
             KS[st] = ku
             KS[16 + st] = kv
@@ -974,7 +999,13 @@ if HAVE_NUMBA:
         vn = _fma(h, bv, v)
         sx, cx = _sincos_small(w * h)
         pn = un - d
-        pe = law_power(code, q, pn)
+        # the end's power (the next step's reference): exact if asked (``pex``), else by the
+        # series or the anchors about the start (``un - u`` exact), exact outside their reach
+        pe = math.nan
+        if not pex:
+            pe = law_power_near(code, q, pn, (un - u) * ref[0], ref, cs, KS, _TAB, False)
+        if not pe == pe:
+            pe = law_power(code, q, pn)
         fend = _lawp(code, q, pn, vn, vm, raw, pe)
         f = _fma(P[3], tau + h, P[2])
         f = _fma(P[4], _fma(s0, cx, c0 * sx), f)
@@ -988,28 +1019,29 @@ if HAVE_NUMBA:
         return un, vn, eu, ev, acc1, fend, (fmin if raw else fmax), refn
 
     @jit
-    def _dop853(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref):
+    def _dop853(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, pex):
         """One DOP853 step (:func:`_dop853_body`), the stages' power by the series about the
         start where it converges, else exact."""
-        return _dop853_body(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, True)
+        return _dop853_body(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, pex, True)
 
     @jit
-    def _dop853s(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref):
+    def _dop853s(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, pex):
         """:func:`_dop853` with the stages' power by the series only (no ``log, exp`` in the
         stages' code, nor their calls' register saves): NaN state where a stage lies outside
         its radius (the step is then taken by :func:`_dop853`)."""
-        return _dop853_body(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, False)
+        return _dop853_body(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, pex, False)
 
     @jit_inline
-    def _step8(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref):
-        """One DOP853 step: by :func:`_dop853s` (the series alone) where its stages are
-        predicted inside the series' radius (their displacement from ``u`` at most ``h |v| +
-        h^2 |a0| / 2``), else, or if one was not, by :func:`_dop853`."""
-        if (h * abs(v) + 0.5 * h * h * abs(a0)) * ref[0] <= cs[0]:
-            r = _dop853s(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref)
+    def _step8(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, pex):
+        """One DOP853 step: by :func:`_dop853s` (the series and the anchors' table alone)
+        where the start has a reference (``u > d``), else, or if a stage lay outside their
+        reach (a ratio to the start's penetration below 2^-8 or above 2^8), by
+        :func:`_dop853`."""
+        if ref[0] == ref[0]:
+            r = _dop853s(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, pex)
             if not math.isnan(r[1]):
                 return r
-        return _dop853(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref)
+        return _dop853(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, pex)
 
     _A8X = np.ascontiguousarray(_d8.A[13:16, :16])
     _C8X = np.ascontiguousarray(_d8.C[13:16])
@@ -1054,6 +1086,7 @@ if HAVE_NUMBA:
                 raw,
                 ref,
                 cs,
+                KS,
                 True,
             )
             KS[st] = ku
@@ -1076,11 +1109,21 @@ if HAVE_NUMBA:
             S[r, 10 + k] = h * fv
         S[r, 18] = 1.0
 
+    @jit_inline
+    def _sref(S, r, d, cs):
+        """The law power's reference of the step stored in row ``r`` of ``S`` (its start's
+        penetration and, in column 21, its power: :func:`gswitch.contact.power_ref`)."""
+        pen0 = S[r, 14] - d
+        if pen0 > 0.0:
+            return power_ref_at(pen0, S[r, 21], cs)
+        return power_ref_at(math.nan, 0.0, cs)
+
     @jit
     def _redense(P, code, q, m, d, vm, S, r, KS, cs):
         """The continuous extension of the step stored in row ``r`` of ``S`` (start ``u0, v0,
-        a0`` in columns 14, 15, 19, length 16, time 17, the law's branch in 20: 1 unclamped),
-        taken again when its stages are gone."""
+        a0`` in columns 14, 15, 19, length 16, time 17, the law's branch in 20: 1 unclamped,
+        its reference's power in 21 and whether its end's power was exact in 22), taken again
+        when its stages are gone (the same numbers)."""
         if S[r, 16] <= 0.0 or S[r, 18] > 0.5:
             return
         tau = S[r, 17]
@@ -1088,9 +1131,9 @@ if HAVE_NUMBA:
         v = S[r, 15]
         h = S[r, 16]
         raw = S[r, 20] > 0.5
-        ref = power_ref(u - d, cs)
+        ref = _sref(S, r, d, cs)
         un, vn, _, _, a1, _, _, _ = _dop853(
-            P, code, q, m, d, vm, tau, u, v, S[r, 19], h, KS, raw, cs, ref
+            P, code, q, m, d, vm, tau, u, v, S[r, 19], h, KS, raw, cs, ref, S[r, 22] > 0.5
         )
         _dense(P, code, q, m, d, vm, tau, u, v, h, un, vn, a1, KS, S, r, raw, cs, ref)
 
@@ -1150,23 +1193,25 @@ if HAVE_NUMBA:
         return 0.5 * (lo + hi)
 
     @jit
-    def _fzero8(S, r, code, q, d, vm, xhi, cs):
+    def _fzero8(S, r, code, q, d, vm, xhi, cs, KS):
         """Fraction of the step in row ``r`` of ``S`` where the unclamped force of its dense
         output first falls below zero in ``(0, xhi]``: the first of 16 equal sub-intervals
         that ends below zero, then regula falsi (Illinois) to 1e-13 of the step; -1 if no
         sample is below zero. The law's power by its series ``cs`` about the step's start
         (exact outside its radius)."""
         u0 = S[r, 14]
-        ref = power_ref(u0 - d, cs)
+        ref = _sref(S, r, d, cs)
         lo = 0.0
         hi = -1.0
         u, v = _dval(S, r, 0.0)
-        glo = law_force_raw_near(code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, True)
+        glo = law_force_raw_near(code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, KS, _TAB, True)
         ghi = 0.0
         for j in range(1, 17):
             x = xhi * j / 16.0
             u, v = _dval(S, r, x)
-            g = law_force_raw_near(code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, True)
+            g = law_force_raw_near(
+                code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, KS, _TAB, True
+            )
             if g < 0.0:
                 hi = x
                 ghi = g
@@ -1183,7 +1228,9 @@ if HAVE_NUMBA:
             if not lo < x < hi:
                 x = 0.5 * (lo + hi)
             u, v = _dval(S, r, x)
-            g = law_force_raw_near(code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, True)
+            g = law_force_raw_near(
+                code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, KS, _TAB, True
+            )
             if g < 0.0:
                 hi = x
                 ghi = g
@@ -1201,7 +1248,7 @@ if HAVE_NUMBA:
         return 0.5 * (lo + hi)
 
     @jit
-    def _fmax(S, r, code, q, d, vm, cs):
+    def _fmax(S, r, code, q, d, vm, cs, KS):
         """Maximum of the force on the dense output of the step stored in row ``r`` of ``S``
         (see :func:`_dense`): Brent's method (parabolic steps, golden section where they do
         not shrink the bracket; Brent 1973, ch. 5), located to ~1e-7 of the step (a
@@ -1211,7 +1258,7 @@ if HAVE_NUMBA:
         if S[r, 16] <= 0.0:
             return 0.0, -1, 0.0
         u0 = S[r, 14]
-        ref = power_ref(u0 - d, cs)
+        ref = _sref(S, r, d, cs)
         cg = 0.5 * (3.0 - math.sqrt(5.0))
         tol = 2.5e-8
         a = 0.0
@@ -1220,7 +1267,10 @@ if HAVE_NUMBA:
         w_ = x
         v_ = x
         u, v = _dval(S, r, x)
-        fx = -max(law_force_raw_near(code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, True), 0.0)
+        fx = -max(
+            law_force_raw_near(code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, KS, _TAB, True),
+            0.0,
+        )
         fw = fx
         fv = fx
         e = 0.0
@@ -1250,7 +1300,10 @@ if HAVE_NUMBA:
             xu = x + (dd if abs(dd) >= tol else (tol if dd > 0.0 else -tol))
             u, v = _dval(S, r, xu)
             fu = -max(
-                law_force_raw_near(code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, True), 0.0
+                law_force_raw_near(
+                    code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, KS, _TAB, True
+                ),
+                0.0,
             )
             if fu <= fx:
                 if xu >= x:
@@ -1388,7 +1441,9 @@ if HAVE_NUMBA:
         # stage scratch of the contact integrator: the stages of u (0-15) and of v (16-31) in one
         # array (each array handed to a compiled helper is reference-counted at each call), one
         # for the batch, not one allocation a case
-        SK = np.empty(32 if (code > 0 and not linear) else 0)
+        SK = np.empty(_TAB + POWER_TABLE if (code > 0 and not linear) else 0)
+        if SK.size > 0:
+            SK[_TAB] = math.nan  # no anchors' table yet
         ov = np.full((OVERFLOW, 3), np.nan)
         nov = 0
         for row in range(idx.shape[0]):
@@ -1406,6 +1461,8 @@ if HAVE_NUMBA:
             # the law's parameters as a tuple (by value; NPACK = 4 columns)
             q = (Q[i, 0], Q[i, 1], Q[i, 2], Q[i, 3])
             pser = law_series(code, q)  # the series of its power (the contact's stages)
+            if SK.size > 0:
+                law_table(code, q, pser, SK, _TAB)  # and its anchors (kept while e is the same)
             p = c0.shape[1]
             pend = edges[i, p]
             Tn = 2.0 * math.pi / math.sqrt(k / m)
@@ -1515,6 +1572,7 @@ if HAVE_NUMBA:
                     scale_v = max(abs(vm), d * P[17])
                     acc0 = _nlacc(P, code, q, m, d, vm, tau, u, v, raw)
                     pref = power_ref(u - d, pser)  # the law power's reference at the state
+                    nref = 0  # accepted steps since the reference's power was exact
                     # the stored steps belong to the previous phase (its times and forcing): a
                     # maximum at the phase start is taken at its value there
                     SS[0, 16] = 0.0
@@ -1552,19 +1610,42 @@ if HAVE_NUMBA:
                         elif nlk % 4 == 0 or pen > 2.0 * pen_cap or not raw:
                             pen_cap = pen
                             f0_ = fnow if u > d else math.nan
-                            if math.isnan(f0_):
-                                f0_ = _lawf(code, q, pen, v, vm, raw)
-                            f1_ = _lawf(code, q, pen * (1.0 + 1e-6), v, vm, raw)
-                            keff = max((f1_ - f0_) / (pen * 1e-6), 0.0)
                             dvs = max(abs(v), 1e-3 * scale_v) * (1.0 if raw else 1e-6)
-                            ceff = abs(_lawf(code, q, pen, v + dvs, vm, raw) - f0_) / dvs
+                            if u > d:
+                                # the law's power from the state's reference (no log, exp)
+                                if math.isnan(f0_):
+                                    f0_ = _lawp(code, q, pen, v, vm, raw, pref[1])
+                                f1_ = _lawn(
+                                    code,
+                                    q,
+                                    pen * (1.0 + 1e-6),
+                                    1e-6,
+                                    v,
+                                    vm,
+                                    raw,
+                                    pref,
+                                    pser,
+                                    SK,
+                                    True,
+                                )
+                                fc_ = _lawp(code, q, pen, v + dvs, vm, raw, pref[1])
+                            else:
+                                if math.isnan(f0_):
+                                    f0_ = _lawf(code, q, pen, v, vm, raw)
+                                f1_ = _lawf(code, q, pen * (1.0 + 1e-6), v, vm, raw)
+                                fc_ = _lawf(code, q, pen, v + dvs, vm, raw)
+                            keff = max((f1_ - f0_) / (pen * 1e-6), 0.0)
+                            ceff = abs(fc_ - f0_) / dvs
                             wl = math.sqrt(keff / m + P[1])
                             rate = ceff / m + 2.0 * P[0]
                             hmax = min(_WCAP / wl, _RCAP / max(rate, 1e-300))
                         nlk += 1
                         h = max(min(hnl, hmax, tend - tau), 1e-300)
+                        # the end's power exact every 8th accepted step (else by the series about
+                        # the start: the references' chain of roundings is restarted)
+                        pex = nref >= 7
                         un, vn, eu, ev, acc1, fend, fext, refn = _step8(
-                            P, code, q, m, d, vm, tau, u, v, acc0, h, SK, raw, pser, pref
+                            P, code, q, m, d, vm, tau, u, v, acc0, h, SK, raw, pser, pref, pex
                         )
                         dl = abs(un - d)
                         err = max(
@@ -1593,7 +1674,7 @@ if HAVE_NUMBA:
                         frac = 1.0
                         # the step's row of SS (the previous one moves to row 0); its dense output
                         # is computed when an event or a sample may lie in it
-                        for cs_ in range(21):  # (a loop: a slice would build two array views)
+                        for cs_ in range(23):  # (a loop: a slice would build two array views)
                             SS[0, cs_] = SS[1, cs_]
                         SS[1, 14] = u
                         SS[1, 15] = v
@@ -1602,6 +1683,8 @@ if HAVE_NUMBA:
                         SS[1, 18] = 0.0
                         SS[1, 19] = acc0
                         SS[1, 20] = 1.0 if raw else 0.0
+                        SS[1, 21] = pref[1]
+                        SS[1, 22] = 1.0 if pex else 0.0
                         # the unclamped force below zero at the end or at a stage: a kink may lie
                         kink = raw and (fend < 0.0 or fext < 0.0)
                         if (
@@ -1643,7 +1726,7 @@ if HAVE_NUMBA:
                                 xs = xt
                         # the kink: the first zero of the unclamped force (before a separation)
                         xk = (
-                            _fzero8(SS, 1, code, q, d, vm, xs if xs > 0.0 else 1.0, pser)
+                            _fzero8(SS, 1, code, q, d, vm, xs if xs > 0.0 else 1.0, pser, SK)
                             if kink
                             else -1.0
                         )
@@ -1655,7 +1738,7 @@ if HAVE_NUMBA:
                             # law takes over (the force is continuous: a kink, not a jump)
                             tr = xk * h
                             ue, ve, _, _, _, fk, _, refe = _step8(
-                                P, code, q, m, d, vm, tau, u, v, acc0, tr, SK, raw, pser, pref
+                                P, code, q, m, d, vm, tau, u, v, acc0, tr, SK, raw, pser, pref, True
                             )
                             frac = xk
                             cut = True
@@ -1664,7 +1747,22 @@ if HAVE_NUMBA:
                             tr = _dzero(SS, 1, 0, d, xs, True) * h
                             for _ in range(4):  # re-integrate exactly to the root (Newton)
                                 ue, ve, _, _, _, _, _, _ = _step8(
-                                    P, code, q, m, d, vm, tau, u, v, acc0, tr, SK, raw, pser, pref
+                                    P,
+                                    code,
+                                    q,
+                                    m,
+                                    d,
+                                    vm,
+                                    tau,
+                                    u,
+                                    v,
+                                    acc0,
+                                    tr,
+                                    SK,
+                                    raw,
+                                    pser,
+                                    pref,
+                                    True,
                                 )
                                 if ve >= 0.0:
                                     break
@@ -1698,6 +1796,7 @@ if HAVE_NUMBA:
                                     raw,
                                     pser,
                                     pref,
+                                    True,
                                 )
                                 if uc > umax:
                                     umax = uc
@@ -1763,7 +1862,7 @@ if HAVE_NUMBA:
                                 )
                             else:
                                 _redense(P, code, q, m, d, vm, SS, rr, SK, pser)
-                            _, rb, xb = _fmax(SS, rr, code, q, d, vm, pser)
+                            _, rb, xb = _fmax(SS, rr, code, q, d, vm, pser, SK)
                             if rb >= 0:
                                 # the force at the dense output's maximum, on the integrated state
                                 # (the location's error enters the stationary maximum at 2nd order)
@@ -1782,7 +1881,8 @@ if HAVE_NUMBA:
                                     SK,
                                     SS[rb, 20] > 0.5,
                                     pser,
-                                    pref if rb == 1 else power_ref(SS[rb, 14] - d, pser),
+                                    _sref(SS, rb, d, pser),
+                                    True,
                                 )
                                 pmax = max(pmax, law_force(code, q, ux - d, vx, vm))
                         pprev = pcur
@@ -1812,6 +1912,7 @@ if HAVE_NUMBA:
                             u = ue
                             v = ve
                             pref = refe
+                            nref = 0
                             raw = False
                             acc0 = _nlacc(P, code, q, m, d, vm, tau, u, v, raw)
                             nlk = 0
@@ -1827,6 +1928,7 @@ if HAVE_NUMBA:
                             u = un
                             v = vn
                             pref = refn
+                            nref = 0 if pex else nref + 1
                             acc0 = acc1
                             fnow = fend  # a clamped force above zero is the unclamped one
                             if not raw and fend > 0.0:  # pressed again: the unclamped branch
@@ -2102,7 +2204,7 @@ if HAVE_NUMBA:
         the contact intervals beyond the rows' slots, ``(row, on, off)`` in their order."""
         W = np.zeros((12, 18))
         kinds = np.zeros(8, np.int64)
-        SS = np.zeros((2, 21))
+        SS = np.zeros((2, 23))
         return _case(W, kinds, SS, idx, *args)
 
 
