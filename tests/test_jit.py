@@ -133,6 +133,21 @@ def test_hermite_bound_rules_out_a_root_only_when_it_is_absent():
     assert ruled > 50
 
 
+def test_the_step_controllers_coarse_log2_and_exp2_are_within_their_bounds():
+    # _log2c within 9e-4 of log2, _exp2c within 1.1e-4 relative of 2^y; both continuous
+    # (exact on the binades' ends) and increasing, so the step factor err^-a is monotone
+    xs = np.unique(np.concatenate([np.geomspace(1e-10, 1e10, 20001), 2.0 ** np.arange(-33, 34)]))
+    lg = np.array([jit._log2c(float(x)) for x in xs])
+    assert np.max(np.abs(lg - np.log2(xs))) <= 9e-4
+    assert np.all(np.diff(lg) > 0.0)
+    assert all(jit._log2c(2.0**k) == k for k in range(-33, 34))
+    ys = np.unique(np.concatenate([np.linspace(-40.0, 40.0, 40001), np.arange(-40.0, 41.0)]))
+    ex = np.array([jit._exp2c(float(y)) for y in ys])
+    assert np.max(np.abs(ex / 2.0**ys - 1.0)) <= 1.1e-4
+    assert np.all(np.diff(ex) > 0.0)
+    assert all(jit._exp2c(float(k)) == 2.0**k for k in range(-40, 41))
+
+
 def test_linear_maximum_is_exact_at_every_frequency_ratio():
     # no contact law, gap out of reach, whole response of an undamped oscillator under a
     # haversine: the maximum is the larger of the forced-phase maximum and the residual

@@ -106,10 +106,18 @@ inside the gap past the kink; about 40 % of the contact's time was the law's ``p
 ``exp(e ln pen)`` in :mod:`gswitch.contact`, about twice as fast). In the stages the law's
 power is its binomial series about the step's start (:func:`gswitch.contact.power_near`:
 ``pen0^e (1 + x)^e`` to degree 10 on ``|x| <= X``, within a few ulp; the stage's relative
-change ``x`` from its displacement in Nystrom form, ``c h v + h^2 (A A k)``), and a step whose
-stages are predicted inside the radius (``h |v| + h^2 |a| / 2 <= X pen0``) is taken by a
-version with no ``log``/``exp`` in its code (none of their calls' register saves); the
-step's end, and every stage outside the radius, take the exact power.
+change ``x`` from its displacement in Nystrom form, ``c h v + h^2 (A A k)``), outside that
+radius the anchors' table (:func:`gswitch.contact.power_far`: ``(1 + x)^e`` as the tabulated
+power of the nearest of 16 anchors a binade times the same series in the ratio to it, for
+ratios ``2^-8 ... 2^8``, within 3 ulp), so every step from a penetration above zero is taken by
+a version with no ``log``/``exp`` in its stages (none of their calls' register saves); the
+exact power only in a contact's first step (from zero penetration) and where a stage leaves
+the table's reach. The step's end takes its power by the same series about the start, and the
+exact power every 8th accepted step (the references' chain of roundings, a few ulp a step,
+restarted); the step cap's law evaluations take theirs from the state's reference. The step
+controller's ``err^-a`` is taken by a coarse ``log2``/``exp2`` on the bits (within ~2e-4 of
+the factor: a heuristic, the error test itself is exact), no ``log``/``exp`` calls between
+one step and the next.
 
 Performance note: every array handed to a compiled function is reference-counted at each call
 (atomic increments); the hot helpers therefore take and return scalars and tuples (the phase
@@ -167,7 +175,15 @@ _ZB = (0.0,) * 14  # bounds not computed yet
 # negative real axis to -6.4 (|R(z)| < 0.06 at z = -5)
 _WCAP = 0.3
 _RCAP = 5.0
-_LOG1EM4 = math.log(1e-4)  # the least error the PI controller remembers
+_LOG1EM4 = math.log2(1e-4)  # the least error the PI controller remembers (log2)
+# the step controller's coarse log2 and exp2 (_log2c, _exp2c): cubics on the mantissa, through
+# both ends of [1, 2) (continuous, increasing), fitted for the least largest error
+_L2A = 1.4228654
+_L2B = -0.5820856
+_L2C = 1.0 - _L2A - _L2B
+_E2A = 0.6954244
+_E2B = 0.2263077
+_E2C = 1.0 - _E2A - _E2B
 
 
 def supports(inp) -> bool:
@@ -837,6 +853,26 @@ if HAVE_NUMBA:
             h = min(2.0 * hh, hcap)
 
     # ------------------------------------------------------------------ nonlinear contact
+    @jit_inline
+    def _log2c(x):
+        """``log2 x`` for a normal ``x > 0``, coarse: the binary exponent plus a cubic in the
+        mantissa's fraction ``f`` (exact at ``f = 0`` and 1, continuous and increasing, within
+        9e-4). For the step controller, whose factor ``err^-a`` it makes within ``a 6e-4``
+        relative: no ``log`` call on the chain from one step to the next."""
+        b = np.float64(x).view(np.int64)
+        f = np.int64((b & 0x000FFFFFFFFFFFFF) | 0x3FF0000000000000).view(np.float64) - 1.0
+        return float((b >> 52) - 1023) + f * (_L2A + f * (_L2B + f * _L2C))
+
+    @jit_inline
+    def _exp2c(y):
+        """``2^y`` for ``|y| < 1000``, coarse: the power of two of ``floor y`` times a cubic in
+        the fraction (exact at 0 and 1, continuous and increasing, within 1.1e-4 relative);
+        for the step controller (see :func:`_log2c`)."""
+        n = math.floor(y)
+        f = y - n
+        s = np.int64((int(n) + 1023) << 52).view(np.float64)
+        return s * (1.0 + f * (_E2A + f * (_E2B + f * _E2C)))
+
     @jit
     def _lawf(code, q, pen, dv, vm, raw):
         """The law's force [N]: its unclamped branch (``raw``, see
@@ -901,18 +937,18 @@ if HAVE_NUMBA:
     _A28 = np.ascontiguousarray(_A8 @ _A8)  # the Nystrom form's weights of the stages
 
     @jit_inline
-    def _stage8(P, code, q, im, d, vm, tau, c, h, s0, c0, u, v, du, sv, raw, ref, cs, KS, exact):
+    def _stage8(P, code, q, im, d, vm, tau, c, h, s0, c0, u, v, du, x, sv, raw, ref, cs, KS, exact):
         """One stage at ``tau + c h`` from its displacement ``du`` from ``u`` and the
         weighted sum ``sv`` of the earlier stages' accelerations: its velocity, its
         acceleration (:func:`_nlacc`, the forcing's phase by rotation from ``sin, cos`` at
         ``tau``; ``im = 1 / m``: a product, not a division, on the stages' dependency chain)
         and the law's force there (its power about the start's reference ``ref``: the
-        penetration ``u - d + du``, exact from ``u - d``, its relative change ``du / (u -
-        d)``)."""
+        penetration ``u - d + du``, exact from ``u - d``, its relative change ``x = du / (u -
+        d)``, the caller's)."""
         vv = _fma(h, sv, v)
         sx, cx = _sincos_small(P[6] * c * h)
         us = u + du
-        fl = _lawn(code, q, (u - d) + du, du * ref[0], vv, vm, raw, ref, cs, KS, exact)
+        fl = _lawn(code, q, (u - d) + du, x, vv, vm, raw, ref, cs, KS, exact)
         f = _fma(P[3], _fma(c, h, tau), P[2])
         f = _fma(P[4], _fma(s0, cx, c0 * sx), f)
         f = _fma(P[5], _fma(c0, cx, -s0 * sx), f)
@@ -940,6 +976,8 @@ if HAVE_NUMBA:
         im = 1.0 / m
         hv = h * v
         hh = h * h
+        hvr = hv * ref[0]
+        hhr = hh * ref[0]
         KS[0] = v
         KS[16] = a0
         fmin = math.inf
@@ -956,6 +994,9 @@ if HAVE_NUMBA:
                 sv = _fma(_A8[st, j], KS[16 + j], sv)
             sv = _fma(_A8[st, st - 1], KS[15 + st], sv)
             du = _fma(_C8[st], hv, hh * s2)
+            # its relative change from the start's penetration, from s2 directly (the power
+            # waits for one multiply-add after the stage before last, not three)
+            x = _fma(hhr, s2, _C8[st] * hvr)
             ku, kv, fl = _stage8(
                 P,
                 code,
@@ -971,6 +1012,7 @@ if HAVE_NUMBA:
                 u,
                 v,
                 du,
+                x,
                 sv,
                 raw,
                 ref,
@@ -1082,6 +1124,7 @@ if HAVE_NUMBA:
                 u,
                 v,
                 h * su,
+                h * su * ref[0],
                 sv,
                 raw,
                 ref,
@@ -1446,6 +1489,8 @@ if HAVE_NUMBA:
             SK[_TAB] = math.nan  # no anchors' table yet
         ov = np.full((OVERFLOW, 3), np.nan)
         nov = 0
+        e_ser = math.nan  # the exponent of the law's series pser
+        pser = law_series(code, (0.0, 1.0, 0.0, 1.0))
         for row in range(idx.shape[0]):
             i = idx[row]
             m = ms[i]
@@ -1460,7 +1505,9 @@ if HAVE_NUMBA:
             v_init = v0s[i]
             # the law's parameters as a tuple (by value; NPACK = 4 columns)
             q = (Q[i, 0], Q[i, 1], Q[i, 2], Q[i, 3])
-            pser = law_series(code, q)  # the series of its power (the contact's stages)
+            if not q[1] == e_ser:  # the series of its power (the contact's stages), per exponent
+                pser = law_series(code, q)
+                e_ser = q[1]
             if SK.size > 0:
                 law_table(code, q, pser, SK, _TAB)  # and its anchors (kept while e is the same)
             p = c0.shape[1]
@@ -1582,7 +1629,7 @@ if HAVE_NUMBA:
                             code, q, m, d, vm, max(abs(v), 1e-6 * d * P[17], 1e-300), Tn
                         )
                     sep = False
-                    lerrold = _LOG1EM4  # log of the last accepted step's error (PI control)
+                    lerrold = _LOG1EM4  # log2 of the last accepted step's error (PI control)
                     nlk = 0
                     pen_cap = 0.0
                     hmax = 0.0
@@ -1658,11 +1705,12 @@ if HAVE_NUMBA:
                         # transient and past the kink; in the release (pressed, v <= 0: the error
                         # falls as the force relaxes) DOP853's standard err^-(1/8) (beta 0), which
                         # lets the step follow the falling error sooner (measured: fewer steps)
-                        lerr = math.log(max(err, 1e-10))
+                        # (by the coarse log2, exp2: the factor within ~2e-4, no log, exp calls)
+                        lerr = _log2c(max(err, 1e-10))
                         if v > 0.0 or not raw:
-                            fac = min(max(0.9 * math.exp(-0.117 * lerr + 0.04 * lerrold), 0.2), 5.0)
+                            fac = min(max(0.9 * _exp2c(-0.117 * lerr + 0.04 * lerrold), 0.2), 5.0)
                         else:
-                            fac = min(max(0.9 * math.exp(-0.125 * lerr), 0.2), 5.0)
+                            fac = min(max(0.9 * _exp2c(-0.125 * lerr), 0.2), 5.0)
                         if err > 1.0:
                             hnl = h * min(fac, 0.9)
                             if h < 1e-15 * max(t0 + tau, Tn):
