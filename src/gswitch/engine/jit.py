@@ -106,10 +106,18 @@ inside the gap past the kink; about 40 % of the contact's time was the law's ``p
 ``exp(e ln pen)`` in :mod:`gswitch.contact`, about twice as fast). In the stages the law's
 power is its binomial series about the step's start (:func:`gswitch.contact.power_near`:
 ``pen0^e (1 + x)^e`` to degree 10 on ``|x| <= X``, within a few ulp; the stage's relative
-change ``x`` from its displacement in Nystrom form, ``c h v + h^2 (A A k)``), and a step whose
-stages are predicted inside the radius (``h |v| + h^2 |a| / 2 <= X pen0``) is taken by a
-version with no ``log``/``exp`` in its code (none of their calls' register saves); the
-step's end, and every stage outside the radius, take the exact power.
+change ``x`` from its displacement in Nystrom form, ``c h v + h^2 (A A k)``), outside that
+radius the anchors' table (:func:`gswitch.contact.power_far`: ``(1 + x)^e`` as the tabulated
+power of the nearest of 16 anchors a binade times the same series in the ratio to it, for
+ratios ``2^-8 ... 2^8``, within 3 ulp), so every step from a penetration above zero is taken by
+a version with no ``log``/``exp`` in its stages (none of their calls' register saves); the
+exact power only in a contact's first step (from zero penetration) and where a stage leaves
+the table's reach. The step's end takes its power by the same series about the start, and the
+exact power every 8th accepted step (the references' chain of roundings, a few ulp a step,
+restarted); the step cap's law evaluations take theirs from the state's reference. The step
+controller's ``err^-a`` is taken by a coarse ``log2``/``exp2`` on the bits (within ~2e-4 of
+the factor: a heuristic, the error test itself is exact), no ``log``/``exp`` calls between
+one step and the next.
 
 Performance note: every array handed to a compiled function is reference-counted at each call
 (atomic increments); the hot helpers therefore take and return scalars and tuples (the phase
@@ -167,7 +175,15 @@ _ZB = (0.0,) * 14  # bounds not computed yet
 # negative real axis to -6.4 (|R(z)| < 0.06 at z = -5)
 _WCAP = 0.3
 _RCAP = 5.0
-_LOG1EM4 = math.log(1e-4)  # the least error the PI controller remembers
+_LOG1EM4 = math.log2(1e-4)  # the least error the PI controller remembers (log2)
+# the step controller's coarse log2 and exp2 (_log2c, _exp2c): cubics on the mantissa, through
+# both ends of [1, 2) (continuous, increasing), fitted for the least largest error
+_L2A = 1.4228654
+_L2B = -0.5820856
+_L2C = 1.0 - _L2A - _L2B
+_E2A = 0.6954244
+_E2B = 0.2263077
+_E2C = 1.0 - _E2A - _E2B
 
 
 def supports(inp) -> bool:
@@ -188,9 +204,13 @@ if HAVE_NUMBA:
     law_force_raw_near = _contact.law_force_raw_near
     law_force_raw_pe = _contact.law_force_raw_pe
     law_power = _contact.law_power
+    law_power_near = _contact.law_power_near
     law_series = _contact.law_series
     power_ref = _contact.power_ref
+    POWER_TABLE = _contact.POWER_TABLE
     power_ref_at = _contact.power_ref_at
+    law_table = _contact.law_table
+    _TAB = 32  # offset of the law power's anchor table in the stage scratch (after the stages)
 
     jit = nb.njit(cache=True, fastmath=False, nogil=True)
     # small helpers taking arrays are inlined in numba's IR: a call boundary would reference-
@@ -833,6 +853,26 @@ if HAVE_NUMBA:
             h = min(2.0 * hh, hcap)
 
     # ------------------------------------------------------------------ nonlinear contact
+    @jit_inline
+    def _log2c(x):
+        """``log2 x`` for a normal ``x > 0``, coarse: the binary exponent plus a cubic in the
+        mantissa's fraction ``f`` (exact at ``f = 0`` and 1, continuous and increasing, within
+        9e-4). For the step controller, whose factor ``err^-a`` it makes within ``a 6e-4``
+        relative: no ``log`` call on the chain from one step to the next."""
+        b = np.float64(x).view(np.int64)
+        f = np.int64((b & 0x000FFFFFFFFFFFFF) | 0x3FF0000000000000).view(np.float64) - 1.0
+        return float((b >> 52) - 1023) + f * (_L2A + f * (_L2B + f * _L2C))
+
+    @jit_inline
+    def _exp2c(y):
+        """``2^y`` for ``|y| < 1000``, coarse: the power of two of ``floor y`` times a cubic in
+        the fraction (exact at 0 and 1, continuous and increasing, within 1.1e-4 relative);
+        for the step controller (see :func:`_log2c`)."""
+        n = math.floor(y)
+        f = y - n
+        s = np.int64((int(n) + 1023) << 52).view(np.float64)
+        return s * (1.0 + f * (_E2A + f * (_E2B + f * _E2C)))
+
     @jit
     def _lawf(code, q, pen, dv, vm, raw):
         """The law's force [N]: its unclamped branch (``raw``, see
@@ -842,12 +882,12 @@ if HAVE_NUMBA:
         return law_force(code, q, pen, dv, vm)
 
     @jit_inline
-    def _lawn(code, q, pen, x, dv, vm, raw, ref, cs, exact):
+    def _lawn(code, q, pen, x, dv, vm, raw, ref, cs, KS, exact):
         """:func:`_lawf` with the law's power about the reference ``ref`` of the step's start
         (:func:`gswitch.contact.law_force_raw_near`; ``x`` the relative change of the
-        penetration from there, ``cs`` the law's series; not ``exact``: NaN outside its
-        radius)."""
-        f = law_force_raw_near(code, q, pen, x, dv, vm, ref, cs, exact)
+        penetration from there, ``cs`` the law's series, its anchors' table in ``KS[_TAB:]``;
+        not ``exact``: NaN outside the series' and the table's reach)."""
+        f = law_force_raw_near(code, q, pen, x, dv, vm, ref, cs, KS, _TAB, exact)
         if raw or f > 0.0:
             return f
         return 0.0
@@ -901,18 +941,18 @@ if HAVE_NUMBA:
     _A28 = np.ascontiguousarray(_A8 @ _A8)  # the Nystrom form's weights of the stages
 
     @jit_inline
-    def _stage8(P, code, q, im, d, vm, tau, c, h, s0, c0, u, v, du, sv, raw, ref, cs, exact):
+    def _stage8(P, code, q, im, d, vm, tau, c, h, s0, c0, u, v, du, x, sv, raw, ref, cs, KS, exact):
         """One stage at ``tau + c h`` from its displacement ``du`` from ``u`` and the
         weighted sum ``sv`` of the earlier stages' accelerations: its velocity, its
         acceleration (:func:`_nlacc`, the forcing's phase by rotation from ``sin, cos`` at
         ``tau``; ``im = 1 / m``: a product, not a division, on the stages' dependency chain)
         and the law's force there (its power about the start's reference ``ref``: the
-        penetration ``u - d + du``, exact from ``u - d``, its relative change ``du / (u -
-        d)``)."""
+        penetration ``u - d + du``, exact from ``u - d``, its relative change ``x = du / (u -
+        d)``, the caller's)."""
         vv = _fma(h, sv, v)
         sx, cx = _sincos_small(P[6] * c * h)
         us = u + du
-        fl = _lawn(code, q, (u - d) + du, du * ref[0], vv, vm, raw, ref, cs, exact)
+        fl = _lawn(code, q, (u - d) + du, x, vv, vm, raw, ref, cs, KS, exact)
         f = _fma(P[3], _fma(c, h, tau), P[2])
         f = _fma(P[4], _fma(s0, cx, c0 * sx), f)
         f = _fma(P[5], _fma(c0, cx, -s0 * sx), f)
@@ -920,7 +960,7 @@ if HAVE_NUMBA:
         return vv, _fma(-fl, im, _fma(-P[1], us, f)), fl
 
     @jit_inline
-    def _dop853_body(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, exact):
+    def _dop853_body(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, pex, exact):
         """One Dormand-Prince 8(5,3) step of ``u'' = _nlacc`` from ``(u, v)`` (``a0 = u''``):
         the 8th-order state, the error estimate of each component (the 5th-order estimate
         corrected by the 3rd-order one, ``e5 |e5| / hypot(e5, e3 / 10)``, as in DOP853), the
@@ -929,15 +969,19 @@ if HAVE_NUMBA:
         largest on the clamped one (above zero: the force rises inside). ``KS``: the
         stages, kept for :func:`_dense`. The stages' law power is its series ``cs``
         (:func:`gswitch.contact.law_series`) about the start's reference ``ref``
-        (:func:`gswitch.contact.power_ref` of ``u - d``), outside its radius the exact power
-        (``exact``) or NaN (then the state and the errors are NaN: see :func:`_dop853s`); the
-        end's power is exact, and the end's reference is returned last (the next step's)."""
+        (:func:`gswitch.contact.power_ref` of ``u - d``), outside its radius the anchors' table
+        (:func:`gswitch.contact.power_far`), outside its reach the exact power (``exact``) or
+        NaN (then the state and the errors are NaN: see :func:`_dop853s`); the end's power is
+        exact if ``pex``, else by the same series or table about the start (exact outside
+        their reach), and the end's reference is returned last (the next step's)."""
         w = P[6]
         s0 = math.sin(w * tau)
         c0 = math.cos(w * tau)
         im = 1.0 / m
         hv = h * v
         hh = h * h
+        hvr = hv * ref[0]
+        hhr = hh * ref[0]
         KS[0] = v
         KS[16] = a0
         fmin = math.inf
@@ -954,8 +998,31 @@ if HAVE_NUMBA:
                 sv = _fma(_A8[st, j], KS[16 + j], sv)
             sv = _fma(_A8[st, st - 1], KS[15 + st], sv)
             du = _fma(_C8[st], hv, hh * s2)
+            # its relative change from the start's penetration, from s2 directly (the power
+            # waits for one multiply-add after the stage before last, not three)
+            x = _fma(hhr, s2, _C8[st] * hvr)
             ku, kv, fl = _stage8(
-                P, code, q, im, d, vm, tau, _C8[st], h, s0, c0, u, v, du, sv, raw, ref, cs, exact
+                P,
+                code,
+                q,
+                im,
+                d,
+                vm,
+                tau,
+                _C8[st],
+                h,
+                s0,
+                c0,
+                u,
+                v,
+                du,
+                x,
+                sv,
+                raw,
+                ref,
+                cs,
+                KS,
+                exact,
             )
             KS[st] = ku
             KS[16 + st] = kv
@@ -978,7 +1045,13 @@ if HAVE_NUMBA:
         vn = _fma(h, bv, v)
         sx, cx = _sincos_small(w * h)
         pn = un - d
-        pe = law_power(code, q, pn)
+        # the end's power (the next step's reference): exact if asked (``pex``), else by the
+        # series or the anchors about the start (``un - u`` exact), exact outside their reach
+        pe = math.nan
+        if not pex:
+            pe = law_power_near(code, q, pn, (un - u) * ref[0], ref, cs, KS, _TAB, False)
+        if not pe == pe:
+            pe = law_power(code, q, pn)
         fend = _lawp(code, q, pn, vn, vm, raw, pe)
         f = _fma(P[3], tau + h, P[2])
         f = _fma(P[4], _fma(s0, cx, c0 * sx), f)
@@ -992,28 +1065,29 @@ if HAVE_NUMBA:
         return un, vn, eu, ev, acc1, fend, (fmin if raw else fmax), refn
 
     @jit
-    def _dop853(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref):
+    def _dop853(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, pex):
         """One DOP853 step (:func:`_dop853_body`), the stages' power by the series about the
         start where it converges, else exact."""
-        return _dop853_body(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, True)
+        return _dop853_body(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, pex, True)
 
     @jit
-    def _dop853s(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref):
+    def _dop853s(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, pex):
         """:func:`_dop853` with the stages' power by the series only (no ``log, exp`` in the
         stages' code, nor their calls' register saves): NaN state where a stage lies outside
         its radius (the step is then taken by :func:`_dop853`)."""
-        return _dop853_body(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, False)
+        return _dop853_body(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, pex, False)
 
     @jit_inline
-    def _step8(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref):
-        """One DOP853 step: by :func:`_dop853s` (the series alone) where its stages are
-        predicted inside the series' radius (their displacement from ``u`` at most ``h |v| +
-        h^2 |a0| / 2``), else, or if one was not, by :func:`_dop853`."""
-        if (h * abs(v) + 0.5 * h * h * abs(a0)) * ref[0] <= cs[0]:
-            r = _dop853s(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref)
+    def _step8(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, pex):
+        """One DOP853 step: by :func:`_dop853s` (the series and the anchors' table alone)
+        where the start has a reference (``u > d``), else, or if a stage lay outside their
+        reach (a ratio to the start's penetration below 2^-8 or above 2^8), by
+        :func:`_dop853`."""
+        if ref[0] == ref[0]:
+            r = _dop853s(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, pex)
             if not math.isnan(r[1]):
                 return r
-        return _dop853(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref)
+        return _dop853(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, pex)
 
     _A8X = np.ascontiguousarray(_d8.A[13:16, :16])
     _C8X = np.ascontiguousarray(_d8.C[13:16])
@@ -1054,10 +1128,12 @@ if HAVE_NUMBA:
                 u,
                 v,
                 h * su,
+                h * su * ref[0],
                 sv,
                 raw,
                 ref,
                 cs,
+                KS,
                 True,
             )
             KS[st] = ku
@@ -1080,11 +1156,21 @@ if HAVE_NUMBA:
             S[r, 10 + k] = h * fv
         S[r, 18] = 1.0
 
+    @jit_inline
+    def _sref(S, r, d, cs):
+        """The law power's reference of the step stored in row ``r`` of ``S`` (its start's
+        penetration and, in column 21, its power: :func:`gswitch.contact.power_ref`)."""
+        pen0 = S[r, 14] - d
+        if pen0 > 0.0:
+            return power_ref_at(pen0, S[r, 21], cs)
+        return power_ref_at(math.nan, 0.0, cs)
+
     @jit
     def _redense(P, code, q, m, d, vm, S, r, KS, cs):
         """The continuous extension of the step stored in row ``r`` of ``S`` (start ``u0, v0,
-        a0`` in columns 14, 15, 19, length 16, time 17, the law's branch in 20: 1 unclamped),
-        taken again when its stages are gone."""
+        a0`` in columns 14, 15, 19, length 16, time 17, the law's branch in 20: 1 unclamped,
+        its reference's power in 21 and whether its end's power was exact in 22), taken again
+        when its stages are gone (the same numbers)."""
         if S[r, 16] <= 0.0 or S[r, 18] > 0.5:
             return
         tau = S[r, 17]
@@ -1092,9 +1178,9 @@ if HAVE_NUMBA:
         v = S[r, 15]
         h = S[r, 16]
         raw = S[r, 20] > 0.5
-        ref = power_ref(u - d, cs)
+        ref = _sref(S, r, d, cs)
         un, vn, _, _, a1, _, _, _ = _dop853(
-            P, code, q, m, d, vm, tau, u, v, S[r, 19], h, KS, raw, cs, ref
+            P, code, q, m, d, vm, tau, u, v, S[r, 19], h, KS, raw, cs, ref, S[r, 22] > 0.5
         )
         _dense(P, code, q, m, d, vm, tau, u, v, h, un, vn, a1, KS, S, r, raw, cs, ref)
 
@@ -1154,23 +1240,25 @@ if HAVE_NUMBA:
         return 0.5 * (lo + hi)
 
     @jit
-    def _fzero8(S, r, code, q, d, vm, xhi, cs):
+    def _fzero8(S, r, code, q, d, vm, xhi, cs, KS):
         """Fraction of the step in row ``r`` of ``S`` where the unclamped force of its dense
         output first falls below zero in ``(0, xhi]``: the first of 16 equal sub-intervals
         that ends below zero, then regula falsi (Illinois) to 1e-13 of the step; -1 if no
         sample is below zero. The law's power by its series ``cs`` about the step's start
         (exact outside its radius)."""
         u0 = S[r, 14]
-        ref = power_ref(u0 - d, cs)
+        ref = _sref(S, r, d, cs)
         lo = 0.0
         hi = -1.0
         u, v = _dval(S, r, 0.0)
-        glo = law_force_raw_near(code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, True)
+        glo = law_force_raw_near(code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, KS, _TAB, True)
         ghi = 0.0
         for j in range(1, 17):
             x = xhi * j / 16.0
             u, v = _dval(S, r, x)
-            g = law_force_raw_near(code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, True)
+            g = law_force_raw_near(
+                code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, KS, _TAB, True
+            )
             if g < 0.0:
                 hi = x
                 ghi = g
@@ -1187,7 +1275,9 @@ if HAVE_NUMBA:
             if not lo < x < hi:
                 x = 0.5 * (lo + hi)
             u, v = _dval(S, r, x)
-            g = law_force_raw_near(code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, True)
+            g = law_force_raw_near(
+                code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, KS, _TAB, True
+            )
             if g < 0.0:
                 hi = x
                 ghi = g
@@ -1205,7 +1295,7 @@ if HAVE_NUMBA:
         return 0.5 * (lo + hi)
 
     @jit
-    def _fmax(S, r, code, q, d, vm, cs):
+    def _fmax(S, r, code, q, d, vm, cs, KS):
         """Maximum of the force on the dense output of the step stored in row ``r`` of ``S``
         (see :func:`_dense`): Brent's method (parabolic steps, golden section where they do
         not shrink the bracket; Brent 1973, ch. 5), located to ~1e-7 of the step (a
@@ -1215,7 +1305,7 @@ if HAVE_NUMBA:
         if S[r, 16] <= 0.0:
             return 0.0, -1, 0.0
         u0 = S[r, 14]
-        ref = power_ref(u0 - d, cs)
+        ref = _sref(S, r, d, cs)
         cg = 0.5 * (3.0 - math.sqrt(5.0))
         tol = 2.5e-8
         a = 0.0
@@ -1224,7 +1314,10 @@ if HAVE_NUMBA:
         w_ = x
         v_ = x
         u, v = _dval(S, r, x)
-        fx = -max(law_force_raw_near(code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, True), 0.0)
+        fx = -max(
+            law_force_raw_near(code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, KS, _TAB, True),
+            0.0,
+        )
         fw = fx
         fv = fx
         e = 0.0
@@ -1254,7 +1347,10 @@ if HAVE_NUMBA:
             xu = x + (dd if abs(dd) >= tol else (tol if dd > 0.0 else -tol))
             u, v = _dval(S, r, xu)
             fu = -max(
-                law_force_raw_near(code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, True), 0.0
+                law_force_raw_near(
+                    code, q, u - d, (u - u0) * ref[0], v, vm, ref, cs, KS, _TAB, True
+                ),
+                0.0,
             )
             if fu <= fx:
                 if xu >= x:
@@ -1392,9 +1488,13 @@ if HAVE_NUMBA:
         # stage scratch of the contact integrator: the stages of u (0-15) and of v (16-31) in one
         # array (each array handed to a compiled helper is reference-counted at each call), one
         # for the batch, not one allocation a case
-        SK = np.empty(32 if (code > 0 and not linear) else 0)
+        SK = np.empty(_TAB + POWER_TABLE if (code > 0 and not linear) else 0)
+        if SK.size > 0:
+            SK[_TAB] = math.nan  # no anchors' table yet
         ov = np.full((OVERFLOW, 3), np.nan)
         nov = 0
+        e_ser = math.nan  # the exponent of the law's series pser
+        pser = law_series(code, (0.0, 1.0, 0.0, 1.0))
         for row in range(idx.shape[0]):
             i = idx[row]
             m = ms[i]
@@ -1409,7 +1509,11 @@ if HAVE_NUMBA:
             v_init = v0s[i]
             # the law's parameters as a tuple (by value; NPACK = 4 columns)
             q = (Q[i, 0], Q[i, 1], Q[i, 2], Q[i, 3])
-            pser = law_series(code, q)  # the series of its power (the contact's stages)
+            if not q[1] == e_ser:  # the series of its power (the contact's stages), per exponent
+                pser = law_series(code, q)
+                e_ser = q[1]
+            if SK.size > 0:
+                law_table(code, q, pser, SK, _TAB)  # and its anchors (kept while e is the same)
             p = c0.shape[1]
             pend = edges[i, p]
             Tn = 2.0 * math.pi / math.sqrt(k / m)
@@ -1519,6 +1623,7 @@ if HAVE_NUMBA:
                     scale_v = max(abs(vm), d * P[17])
                     acc0 = _nlacc(P, code, q, m, d, vm, tau, u, v, raw)
                     pref = power_ref(u - d, pser)  # the law power's reference at the state
+                    nref = 0  # accepted steps since the reference's power was exact
                     # the stored steps belong to the previous phase (its times and forcing): a
                     # maximum at the phase start is taken at its value there
                     SS[0, 16] = 0.0
@@ -1528,7 +1633,7 @@ if HAVE_NUMBA:
                             code, q, m, d, vm, max(abs(v), 1e-6 * d * P[17], 1e-300), Tn
                         )
                     sep = False
-                    lerrold = _LOG1EM4  # log of the last accepted step's error (PI control)
+                    lerrold = _LOG1EM4  # log2 of the last accepted step's error (PI control)
                     nlk = 0
                     pen_cap = 0.0
                     hmax = 0.0
@@ -1556,19 +1661,42 @@ if HAVE_NUMBA:
                         elif nlk % 4 == 0 or pen > 2.0 * pen_cap or not raw:
                             pen_cap = pen
                             f0_ = fnow if u > d else math.nan
-                            if math.isnan(f0_):
-                                f0_ = _lawf(code, q, pen, v, vm, raw)
-                            f1_ = _lawf(code, q, pen * (1.0 + 1e-6), v, vm, raw)
-                            keff = max((f1_ - f0_) / (pen * 1e-6), 0.0)
                             dvs = max(abs(v), 1e-3 * scale_v) * (1.0 if raw else 1e-6)
-                            ceff = abs(_lawf(code, q, pen, v + dvs, vm, raw) - f0_) / dvs
+                            if u > d:
+                                # the law's power from the state's reference (no log, exp)
+                                if math.isnan(f0_):
+                                    f0_ = _lawp(code, q, pen, v, vm, raw, pref[1])
+                                f1_ = _lawn(
+                                    code,
+                                    q,
+                                    pen * (1.0 + 1e-6),
+                                    1e-6,
+                                    v,
+                                    vm,
+                                    raw,
+                                    pref,
+                                    pser,
+                                    SK,
+                                    True,
+                                )
+                                fc_ = _lawp(code, q, pen, v + dvs, vm, raw, pref[1])
+                            else:
+                                if math.isnan(f0_):
+                                    f0_ = _lawf(code, q, pen, v, vm, raw)
+                                f1_ = _lawf(code, q, pen * (1.0 + 1e-6), v, vm, raw)
+                                fc_ = _lawf(code, q, pen, v + dvs, vm, raw)
+                            keff = max((f1_ - f0_) / (pen * 1e-6), 0.0)
+                            ceff = abs(fc_ - f0_) / dvs
                             wl = math.sqrt(keff / m + P[1])
                             rate = ceff / m + 2.0 * P[0]
                             hmax = min(_WCAP / wl, _RCAP / max(rate, 1e-300))
                         nlk += 1
                         h = max(min(hnl, hmax, tend - tau), 1e-300)
+                        # the end's power exact every 8th accepted step (else by the series about
+                        # the start: the references' chain of roundings is restarted)
+                        pex = nref >= 7
                         un, vn, eu, ev, acc1, fend, fext, refn = _step8(
-                            P, code, q, m, d, vm, tau, u, v, acc0, h, SK, raw, pser, pref
+                            P, code, q, m, d, vm, tau, u, v, acc0, h, SK, raw, pser, pref, pex
                         )
                         dl = abs(un - d)
                         err = max(
@@ -1581,11 +1709,12 @@ if HAVE_NUMBA:
                         # transient and past the kink; in the release (pressed, v <= 0: the error
                         # falls as the force relaxes) DOP853's standard err^-(1/8) (beta 0), which
                         # lets the step follow the falling error sooner (measured: fewer steps)
-                        lerr = math.log(max(err, 1e-10))
+                        # (by the coarse log2, exp2: the factor within ~2e-4, no log, exp calls)
+                        lerr = _log2c(max(err, 1e-10))
                         if v > 0.0 or not raw:
-                            fac = min(max(0.9 * math.exp(-0.117 * lerr + 0.04 * lerrold), 0.2), 5.0)
+                            fac = min(max(0.9 * _exp2c(-0.117 * lerr + 0.04 * lerrold), 0.2), 5.0)
                         else:
-                            fac = min(max(0.9 * math.exp(-0.125 * lerr), 0.2), 5.0)
+                            fac = min(max(0.9 * _exp2c(-0.125 * lerr), 0.2), 5.0)
                         if err > 1.0:
                             hnl = h * min(fac, 0.9)
                             if h < 1e-15 * max(t0 + tau, Tn):
@@ -1597,7 +1726,7 @@ if HAVE_NUMBA:
                         frac = 1.0
                         # the step's row of SS (the previous one moves to row 0); its dense output
                         # is computed when an event or a sample may lie in it
-                        for cs_ in range(21):  # (a loop: a slice would build two array views)
+                        for cs_ in range(23):  # (a loop: a slice would build two array views)
                             SS[0, cs_] = SS[1, cs_]
                         SS[1, 14] = u
                         SS[1, 15] = v
@@ -1606,6 +1735,8 @@ if HAVE_NUMBA:
                         SS[1, 18] = 0.0
                         SS[1, 19] = acc0
                         SS[1, 20] = 1.0 if raw else 0.0
+                        SS[1, 21] = pref[1]
+                        SS[1, 22] = 1.0 if pex else 0.0
                         # the unclamped force below zero at the end or at a stage: a kink may lie
                         kink = raw and (fend < 0.0 or fext < 0.0)
                         if (
@@ -1647,7 +1778,7 @@ if HAVE_NUMBA:
                                 xs = xt
                         # the kink: the first zero of the unclamped force (before a separation)
                         xk = (
-                            _fzero8(SS, 1, code, q, d, vm, xs if xs > 0.0 else 1.0, pser)
+                            _fzero8(SS, 1, code, q, d, vm, xs if xs > 0.0 else 1.0, pser, SK)
                             if kink
                             else -1.0
                         )
@@ -1659,7 +1790,7 @@ if HAVE_NUMBA:
                             # law takes over (the force is continuous: a kink, not a jump)
                             tr = xk * h
                             ue, ve, _, _, _, fk, _, refe = _step8(
-                                P, code, q, m, d, vm, tau, u, v, acc0, tr, SK, raw, pser, pref
+                                P, code, q, m, d, vm, tau, u, v, acc0, tr, SK, raw, pser, pref, True
                             )
                             frac = xk
                             cut = True
@@ -1668,7 +1799,22 @@ if HAVE_NUMBA:
                             tr = _dzero(SS, 1, 0, d, xs, True) * h
                             for _ in range(4):  # re-integrate exactly to the root (Newton)
                                 ue, ve, _, _, _, _, _, _ = _step8(
-                                    P, code, q, m, d, vm, tau, u, v, acc0, tr, SK, raw, pser, pref
+                                    P,
+                                    code,
+                                    q,
+                                    m,
+                                    d,
+                                    vm,
+                                    tau,
+                                    u,
+                                    v,
+                                    acc0,
+                                    tr,
+                                    SK,
+                                    raw,
+                                    pser,
+                                    pref,
+                                    True,
                                 )
                                 if ve >= 0.0:
                                     break
@@ -1702,6 +1848,7 @@ if HAVE_NUMBA:
                                     raw,
                                     pser,
                                     pref,
+                                    True,
                                 )
                                 if uc > umax:
                                     umax = uc
@@ -1767,7 +1914,7 @@ if HAVE_NUMBA:
                                 )
                             else:
                                 _redense(P, code, q, m, d, vm, SS, rr, SK, pser)
-                            _, rb, xb = _fmax(SS, rr, code, q, d, vm, pser)
+                            _, rb, xb = _fmax(SS, rr, code, q, d, vm, pser, SK)
                             if rb >= 0:
                                 # the force at the dense output's maximum, on the integrated state
                                 # (the location's error enters the stationary maximum at 2nd order)
@@ -1786,7 +1933,8 @@ if HAVE_NUMBA:
                                     SK,
                                     SS[rb, 20] > 0.5,
                                     pser,
-                                    pref if rb == 1 else power_ref(SS[rb, 14] - d, pser),
+                                    _sref(SS, rb, d, pser),
+                                    True,
                                 )
                                 pmax = max(pmax, law_force(code, q, ux - d, vx, vm))
                         pprev = pcur
@@ -1816,6 +1964,7 @@ if HAVE_NUMBA:
                             u = ue
                             v = ve
                             pref = refe
+                            nref = 0
                             raw = False
                             acc0 = _nlacc(P, code, q, m, d, vm, tau, u, v, raw)
                             nlk = 0
@@ -1831,6 +1980,7 @@ if HAVE_NUMBA:
                             u = un
                             v = vn
                             pref = refn
+                            nref = 0 if pex else nref + 1
                             acc0 = acc1
                             fnow = fend  # a clamped force above zero is the unclamped one
                             if not raw and fend > 0.0:  # pressed again: the unclamped branch
@@ -2106,7 +2256,7 @@ if HAVE_NUMBA:
         the contact intervals beyond the rows' slots, ``(row, on, off)`` in their order."""
         W = np.zeros((12, 18))
         kinds = np.zeros(8, np.int64)
-        SS = np.zeros((2, 21))
+        SS = np.zeros((2, 23))
         return _case(W, kinds, SS, idx, *args)
 
 
