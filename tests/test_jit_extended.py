@@ -435,14 +435,15 @@ def test_perforated_film_table_falls_back_to_the_series_outside_its_octaves():
 
 
 def test_rarefied_film_coefficient_near_a_step_start_is_the_exact_formula_to_a_few_ulp():
-    # a step's stages take a rarefied plain film's h^1.159 by its binomial series about the
-    # step's start (contact.power_near, radius 0.061) instead of a pow: against the kernel's
-    # exact c(h) (effective_viscosity's mu / (1 + 9.638 Kn^1.159)) within a few ulp (both
-    # roundings: measured worst 7.8e-16, 3.5 ulp), random films 0.1-30 um at 1e2-1e5 Pa,
-    # stages to the radius; beyond it the exact formula itself
+    # a step's stages take a rarefied plain film's h^1.159 about the step's start instead of a
+    # pow (contact.power_near: its binomial series inside the radius 0.061, the anchors' table
+    # for ratios h / hs from 2^-8 to 2^8): against the kernel's exact c(h) (effective_viscosity's
+    # mu / (1 + 9.638 Kn^1.159)) within a few ulp (both roundings; measured worst 3.5 ulp on the
+    # series, 4 ulp on the table), random films 0.1-30 um at 1e2-1e5 Pa; past the table the
+    # exact formula itself
     rng = np.random.default_rng(12)
     J = jit_extended
-    worst = 0.0
+    worst = {"series": 0.0, "table": 0.0}
     for _ in range(30):
         film = SqueezeFilm.rectangle(
             100e-6, 200e-6, thickness=10 ** rng.uniform(-7, -4.5), pressure=10 ** rng.uniform(2, 5)
@@ -453,21 +454,26 @@ def test_rarefied_film_coefficient_near_a_step_start_is_the_exact_formula_to_a_f
             us = h0 - hs
             start, ref = J._film_ref(par, us)
             assert start == J._clamped(h0, us)
-            for x in rng.uniform(-0.06, 0.06, 25):
-                u = h0 - start * (1.0 + x)
-                c = J._csq_near(par, 0, u, start, ref)
-                exact = J._csq(par, 0, u)
-                worst = max(worst, abs(c / exact - 1.0))
-            u = h0 - start * 1.07  # outside the radius: the exact formula
+            for kind, ratios in (
+                ("series", 1.0 + rng.uniform(-0.06, 0.06, 25)),
+                ("table", 2.0 ** rng.uniform(-7.9, 7.9, 25)),
+            ):
+                for r in ratios:
+                    u = h0 - start * r
+                    c = J._csq_near(par, 0, u, start, ref)
+                    exact = J._csq(par, 0, u)
+                    worst[kind] = max(worst[kind], abs(c / exact - 1.0))
+            u = h0 - start * 300.0  # past the table: the exact formula
             assert J._csq_near(par, 0, u, start, ref) == J._csq(par, 0, u)
-    assert worst <= 6 * np.finfo(float).eps
+    eps = np.finfo(float).eps
+    assert worst["series"] <= 6 * eps
+    assert worst["table"] <= 8 * eps
     # a film without rarefaction, and no film, take the exact formula (no reference)
-    plain = _perforated_par(
-        SqueezeFilm.rectangle(1e-4, 1e-4, thickness=6e-6, rarefaction=False), 5e-6
-    )
-    start, ref = J._film_ref(plain, 1e-6)
+    plain = SqueezeFilm.rectangle(1e-4, 1e-4, thickness=6e-6, rarefaction=False)
+    par = _perforated_par(plain, 5e-6)
+    start, ref = J._film_ref(par, 1e-6)
     assert math.isnan(ref[0])
-    assert J._csq_near(plain, 0, 1.01e-6, start, ref) == J._csq(plain, 0, 1.01e-6)
+    assert J._csq_near(par, 0, 1.01e-6, start, ref) == J._csq(par, 0, 1.01e-6)
 
 
 def test_perforated_films_of_a_batch_each_give_their_own_answers():

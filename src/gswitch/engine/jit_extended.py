@@ -340,10 +340,14 @@ if HAVE_NUMBA:
 
     law_force = _compiled_laws()
     _power_near = _contact.power_near  # compiled by the call above
+    _power_far = _contact.power_far
     _power_ref_at = _contact.power_ref_at
-    # the binomial series of (1 + x)^1.159 and its radius: a rarefied film's h^e near a step's
-    # start (:func:`_film_ref`)
+    # the binomial series of (1 + x)^1.159 and its radius, and its anchors' table (ratios 2^-8
+    # to 2^8, :func:`gswitch.contact.power_far`): a rarefied film's h^e near a step's start
+    # (:func:`_film_ref`), a constant of the compiled code
     _FILM_SERIES = _contact.power_series(VEIJOLA[1])
+    _FILM_TABLE = np.empty(_contact.POWER_TABLE)
+    _contact.power_table(VEIJOLA[1], _FILM_SERIES, _FILM_TABLE, 0)
 
     @nb.extending.intrinsic
     def _float_bits(typingctx, x):
@@ -574,13 +578,19 @@ if HAVE_NUMBA:
         ``h^e = hs^e (1 + x)^e``, ``x = (h - hs) / hs``, by its binomial series
         (:func:`gswitch.contact.power_near`: within a few ulp of ``hs^e (h / hs)^e`` where
         ``|x|`` is inside the series' radius, 0.061; a stage's film moves by ``~|u'| h`` of a
-        ~1 um film, a few nm pressed) instead of a ``pow`` a stage; outside the radius, and
-        every other film, :func:`_csq` itself."""
+        ~1 um film, a few nm pressed; beyond it ``hs^e (h / hs)^e`` by the anchors' table
+        ``_FILM_TABLE``, :func:`gswitch.contact.power_far`, within ~3 ulp, for ratios ``h / hs``
+        from 2^-8 to 2^8: the ratio itself, ``h (1 / hs)``, not ``1 + x``, which loses ``x``'s
+        digits as the film thins far) instead of a ``pow`` a stage; past the table, and every
+        other film, :func:`_csq` itself."""
         if not math.isnan(ref[0]):
             h = _clamped(par[_H0], u)
             x = (h - hs) * ref[0]
             if abs(x) <= _FILM_SERIES[0]:
-                p = _power_near(h, x, ref, _FILM_SERIES, False)
+                p = _power_near(h, x, ref, _FILM_SERIES, _FILM_TABLE, 0, False)
+            else:
+                p = _power_far(h * ref[0], ref[1], _FILM_SERIES, _FILM_TABLE, 0)
+            if p == p:
                 return par[_G] * _mu_eff_p(par[_MU], p, par[_VB]) / (h * h * h)
         return _csq(par, sq, u)
 
