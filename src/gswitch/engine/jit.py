@@ -225,6 +225,33 @@ if HAVE_NUMBA:
 
     _register_fma()
 
+    @nb.extending.intrinsic
+    def unowned(typingctx, arr):
+        """The array ``arr`` as a view of the same data with no owner (a null ``meminfo``):
+        reference counting it does nothing (each count of an owned array is an atomic operation,
+        at every call of a compiled helper that takes it). Only while something else keeps
+        ``arr`` (an argument of the calling function: its caller holds it)."""
+
+        def codegen(context, builder, signature, args):
+            ty = signature.args[0]
+            src = context.make_array(ty)(context, builder, value=args[0])
+            out = context.make_array(ty)(context, builder)
+            context.populate_array(
+                out,
+                data=src.data,
+                shape=src.shape,
+                strides=src.strides,
+                itemsize=src.itemsize,
+                meminfo=None,
+                parent=None,
+            )
+            return out._getvalue()
+
+        return arr(arr), codegen
+
+    _unowned = unowned
+
+
     @jit
     def _sinc(x):
         if abs(x) < 1e-8:
@@ -1446,6 +1473,7 @@ if HAVE_NUMBA:
         W,
         kinds,
         SS,
+        SK,
         idx,
         ms,
         ks,
@@ -1481,16 +1509,19 @@ if HAVE_NUMBA:
         settle,
     ):
         """The cases ``idx`` of the batch (the arguments of :func:`_batch`, its scratch ``W,
-        kinds, SS`` first); case ``idx[row]`` is written to output row ``row``. One call runs
+        kinds, SS, SK`` first); case ``idx[row]`` is written to output row ``row``. One call runs
         them all: every array argument of a compiled call is reference-counted at the call
         (atomic increments), and the batch has some thirty of them. Returns the batch's
         overflow store: the intervals beyond a row's slots, ``(row, on, off)``."""
-        # stage scratch of the contact integrator: the stages of u (0-15) and of v (16-31) in one
-        # array (each array handed to a compiled helper is reference-counted at each call), one
-        # for the batch, not one allocation a case
-        SK = np.empty(_TAB + POWER_TABLE if (code > 0 and not linear) else 0)
-        if SK.size > 0:
-            SK[_TAB] = math.nan  # no anchors' table yet
+        # the scratch as views that are not reference-counted (:func:`unowned`; the caller,
+        # :func:`_batch`, keeps the arrays): the step loop hands them to its helpers at every
+        # step, and each count of an owned array is an atomic operation
+        W = _unowned(W)
+        kinds = _unowned(kinds)
+        SS = _unowned(SS)
+        SK = _unowned(SK)
+        nonlinear = code > 0 and not linear
+        SK[_TAB] = math.nan  # no anchors' table yet
         ov = np.full((OVERFLOW, 3), np.nan)
         nov = 0
         e_ser = math.nan  # the exponent of the law's series pser
@@ -1512,7 +1543,7 @@ if HAVE_NUMBA:
             if not q[1] == e_ser:  # the series of its power (the contact's stages), per exponent
                 pser = law_series(code, q)
                 e_ser = q[1]
-            if SK.size > 0:
+            if nonlinear:
                 law_table(code, q, pser, SK, _TAB)  # and its anchors (kept while e is the same)
             p = c0.shape[1]
             pend = edges[i, p]
@@ -2257,7 +2288,10 @@ if HAVE_NUMBA:
         W = np.zeros((12, 18))
         kinds = np.zeros(8, np.int64)
         SS = np.zeros((2, 23))
-        return _case(W, kinds, SS, idx, *args)
+        # the contact integrator's stages of u (0-15) and of v (16-31) and the law's anchors'
+        # table (:func:`gswitch.contact.power_table`) in one array, one for the batch
+        SK = np.empty(_TAB + POWER_TABLE)
+        return _case(W, kinds, SS, SK, idx, *args)
 
 
 def _threads(n: int) -> int:

@@ -337,6 +337,7 @@ if HAVE_NUMBA:
     from .jit import phase_derivatives as _lin_derivs
     from .jit import phase_state as _lin_eval
     from .jit import sincos_small as _sincos_small
+    from .jit import unowned as _unowned
 
     law_force = _compiled_laws()
     _power_near = _contact.power_near  # compiled by the call above
@@ -357,28 +358,6 @@ if HAVE_NUMBA:
             return builder.bitcast(args[0], context.get_value_type(nb.types.int64))
 
         return nb.types.int64(nb.types.float64), codegen
-
-    @nb.extending.intrinsic
-    def _unowned(typingctx, arr):
-        """The array ``arr`` as a view of the same data with no owner (a null ``meminfo``):
-        reference counting it does nothing. Only while something else keeps ``arr``."""
-
-        def codegen(context, builder, signature, args):
-            ty = signature.args[0]
-            src = context.make_array(ty)(context, builder, value=args[0])
-            out = context.make_array(ty)(context, builder)
-            context.populate_array(
-                out,
-                data=src.data,
-                shape=src.shape,
-                strides=src.strides,
-                itemsize=src.itemsize,
-                meminfo=None,
-                parent=None,
-            )
-            return out._getvalue()
-
-        return arr(arr), codegen
 
     @nb.extending.intrinsic
     def _address(typingctx, addr):
