@@ -155,6 +155,22 @@ def power_ref_at(pen0, pe0, cs):
     )
 
 
+def _estrin10(c0, c1, c2, c3, c4, c5, c6, c7, c8, c9, c10, x):
+    # c0 + c1 x + ... + c10 x^10 by Estrin's scheme in fused multiply-adds (a latency of ~4):
+    # the one evaluation of the binomial series (power_near's scaled coefficients, power_far's)
+    x2 = x * x
+    x4 = x2 * x2
+    a0 = fma(c1, x, c0)
+    a1 = fma(c3, x, c2)
+    a2 = fma(c5, x, c4)
+    a3 = fma(c7, x, c6)
+    a4 = fma(c9, x, c8)
+    b0 = fma(a1, x2, a0)
+    b1 = fma(a3, x2, a2)
+    b2 = fma(c10, x2, a4)
+    return fma(b2, x4 * x4, fma(b1, x4, b0))
+
+
 def power_near(pen, x, ref, cs, T, o, exact):
     """``pen^e`` [m^e] for ``pen > 0`` near the reference ``ref = power_ref(pen0, cs)``:
     ``pen0^e (1 + x)^e``, ``x = (pen - pen0) / pen0`` [-] (the caller's, from the increment
@@ -174,17 +190,20 @@ def power_near(pen, x, ref, cs, T, o, exact):
     (pen / pen0)^e``, with the reference's own error (``_power``: ``|e ln pen0|`` ulp). The
     table's error: :func:`power_far`, with the rounding of ``1 + x`` (``e / 2`` ulp)."""
     if abs(x) <= cs[0]:
-        x2 = x * x
-        x4 = x2 * x2
-        a0 = fma(ref[2], x, ref[1])
-        a1 = fma(ref[4], x, ref[3])
-        a2 = fma(ref[6], x, ref[5])
-        a3 = fma(ref[8], x, ref[7])
-        a4 = fma(ref[10], x, ref[9])
-        b0 = fma(a1, x2, a0)
-        b1 = fma(a3, x2, a2)
-        b2 = fma(ref[11], x2, a4)
-        return fma(b2, x4 * x4, fma(b1, x4, b0))
+        return _estrin10(
+            ref[1],
+            ref[2],
+            ref[3],
+            ref[4],
+            ref[5],
+            ref[6],
+            ref[7],
+            ref[8],
+            ref[9],
+            ref[10],
+            ref[11],
+            x,
+        )
     pf = power_far(1.0 + x, ref[1], cs, T, o)
     if pf == pf:
         return pf
@@ -238,16 +257,9 @@ def power_far(r, pe0, cs, T, o):
     m = np.int64((b & 0x000FFFFFFFFFFFFF) | 0x3FF0000000000000).view(np.float64)
     y = (m - (33.0 + 2.0 * k) * 0.03125) * _TAB_INV[k]
     p = pe0 * T[o + 1 + (j >> 4)] * T[o + 17 + k]
-    y2 = y * y
-    y4 = y2 * y2
-    a0 = fma(cs[2], y, cs[1])
-    a1 = fma(cs[4], y, cs[3])
-    a2 = fma(cs[6], y, cs[5])
-    a3 = fma(cs[8], y, cs[7])
-    a4 = fma(cs[10], y, cs[9])
-    b0 = fma(a1, y2, a0)
-    b1 = fma(a3, y2, a2)
-    s = fma(a4, y4 * y4, fma(b1, y4, b0))  # (1 + y)^e = 1 + y s
+    # (1 + y)^e = 1 + y s, s = c_1 + c_2 y + ... + c_10 y^9 (no degree-10 term: fma(0, y^2, a4)
+    # is a4 exactly)
+    s = _estrin10(cs[1], cs[2], cs[3], cs[4], cs[5], cs[6], cs[7], cs[8], cs[9], cs[10], 0.0, y)
     return fma(p, y * s, p)
 
 
@@ -382,6 +394,7 @@ _FORCE_FUNCTIONS = (
     "power_ref_at",
     "power_ref",
     "power_table",
+    "_estrin10",
     "power_far",
     "power_near",
     "_kelvin_voigt",
@@ -401,7 +414,9 @@ _FORCE_FUNCTIONS = (
 )
 #: Inlined in numba's IR into their callers (the stages' law with its power): left to LLVM,
 #: the law call with the anchors' table stayed a call (an array argument, reference-counted).
-_INLINE = frozenset(("power_far", "power_near", "law_force_raw_near", "law_power_near"))
+_INLINE = frozenset(
+    ("_estrin10", "power_far", "power_near", "law_force_raw_near", "law_power_near")
+)
 _COMPILED: list[bool] = [False]
 
 

@@ -251,7 +251,6 @@ if HAVE_NUMBA:
 
     _unowned = unowned
 
-
     @jit
     def _sinc(x):
         if abs(x) < 1e-8:
