@@ -8,6 +8,7 @@ import pytest
 
 import closed_form
 import gswitch
+import kernel_warmup
 from gswitch.engine import jit
 from gswitch.pulses import HalfSine, Haversine, Rectangular
 from gswitch.simulate import prepare, simulate
@@ -76,40 +77,24 @@ def test_overflowing_contacts_of_many_cases_on_threads_land_in_their_own_cases(m
     assert np.all(np.diff(r["contact_times"].ravel()[: 2 * nc[0]]) >= 0.0)
 
 
-_REPRO = """
-import sys
-import numpy as np
-import gswitch
-from gswitch.engine import jit
-from gswitch.simulate import prepare
-
-rng = np.random.default_rng(5)
-peaks = rng.uniform(200, 400, 64) * gswitch.G
-widths = rng.uniform(100e-6, 1000e-6, 64)
-out = {}
-for law in (gswitch.Impact(), gswitch.HuntCrossley(1e9, exponent=1.5, restitution=0.7)):
-    sw = gswitch.Switch(mass=0.067e-3, stiffness=48.0, gap=0.53e-3, contact=law)
-    r = jit.run(prepare(sw, gswitch.HalfSine(peaks, widths), 2e-3)[0])
-    out.update({f"{law.name}_{k}": v for k, v in r.items()})
-np.savez(sys.argv[1], **out)
-"""
-
-
 def test_a_fresh_build_and_the_cached_kernel_give_the_same_bits(tmp_path):
-    # the kernel compiled in this process and the same kernel loaded from numba's cache by
-    # the next one must compute the same floating-point operations (with the compiler's
-    # contraction they did not: outputs ~1e-15 apart); the integrated laws, in a new cache
+    # the kernel compiled in one process and the same kernel loaded from numba's cache by the
+    # next one must compute the same floating-point operations (with the compiler's
+    # contraction they did not: outputs ~1e-15 apart); the integrated laws. The fresh build is
+    # the session's warm-up (kernel_warmup.py) when it built the kernel, else one here in a
+    # new cache
     import os
-    import subprocess
-    import sys
 
-    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), GSWITCH_THREADS="1")
-    runs = []
-    for j in range(2):
-        out = tmp_path / f"run{j}.npz"
-        subprocess.run([sys.executable, "-c", _REPRO, str(out)], env=env, check=True)
-        runs.append(np.load(out))
-    assert any((tmp_path / "cache").rglob("*.nbi"))  # the second run loaded a cache
+    env = dict(os.environ, GSWITCH_THREADS="1")
+    fresh = kernel_warmup.fresh_rigid_run()
+    if fresh is None:
+        env["NUMBA_CACHE_DIR"] = str(tmp_path / "cache")
+        fresh = tmp_path / "fresh.npz"
+        assert kernel_warmup.run_repro(fresh, env)["misses"] > 0
+    cached = kernel_warmup.run_repro(tmp_path / "cached.npz", env)
+    assert cached["hits"] > 0 and cached["misses"] == 0, cached  # it loaded the cache
+    runs = [np.load(fresh), np.load(tmp_path / "cached.npz")]
+    assert runs[0].files == runs[1].files
     for key in runs[0].files:
         np.testing.assert_array_equal(runs[0][key], runs[1][key], err_msg=key)
 
