@@ -942,6 +942,14 @@ if HAVE_NUMBA:
         return f - 2.0 * P[0] * v - P[1] * u - _lawf(code, q, u - d, v, vm, raw) / m
 
     @jit
+    def _nlaccp(P, code, q, m, d, vm, tau, u, v, raw, pe):
+        """:func:`_nlacc` at ``u > d`` with the law's power ``pe`` of ``u - d`` given (the same
+        numbers where ``pe`` is :func:`gswitch.contact.law_power`'s)."""
+        w = P[6]
+        f = P[2] + P[3] * tau + P[4] * math.sin(w * tau) + P[5] * math.cos(w * tau)
+        return f - 2.0 * P[0] * v - P[1] * u - _lawp(code, q, u - d, v, vm, raw, pe) / m
+
+    @jit
     def _sincos_small(x):
         """``sin x, cos x``: Taylor to x^9 / x^10 below |x| = 0.05 (error < 3e-20), else math.
         Horner in ``x^2`` with the reciprocal factorials (no division: the stages call it)."""
@@ -1513,6 +1521,12 @@ if HAVE_NUMBA:
                 yy = yb - gb * (yb - ya) / (gb - ga)
                 if not lo < yy < hi:
                     break
+                if code == 2 or code == 3:
+                    # a power law at zero rate (Impact, the Hertz hysteresis law): the log of
+                    # its force work is linear in log pen, the secant's root is the root (its
+                    # check, ~1e-13, not evaluated: the same step)
+                    y = yy
+                    break
                 ya = yb
                 ga = gb
                 yb = yy
@@ -1619,6 +1633,11 @@ if HAVE_NUMBA:
         fs_a = math.nan
         fs_b = math.nan
         pser = law_series(code, (0.0, 1.0, 0.0, 1.0))
+        # the law's powers at the step cap's penetration 1e-300 (a contact's first step), and
+        # the exponent they are for
+        e_tiny = math.nan
+        pe_t0 = 0.0
+        pe_t1 = 0.0
         for row in range(idx.shape[0]):
             i = idx[row]
             m = ms[i]
@@ -1746,8 +1765,11 @@ if HAVE_NUMBA:
                     # (``raw``) the smooth unclamped law is integrated and its zero is located as
                     # an event; past it the clamped law, until the force is positive at a step end
                     scale_v = max(abs(vm), d * P[17])
-                    acc0 = _nlacc(P, code, q, m, d, vm, tau, u, v, raw)
                     pref = power_ref(u - d, pser)  # the law power's reference at the state
+                    if u > d:  # (a phase edge in contact) its power once, for both
+                        acc0 = _nlaccp(P, code, q, m, d, vm, tau, u, v, raw, pref[1])
+                    else:
+                        acc0 = _nlacc(P, code, q, m, d, vm, tau, u, v, raw)
                     nref = 0  # accepted steps since the reference's power was exact
                     # the stored steps belong to the previous phase (its times and forcing): a
                     # maximum at the phase start is taken at its value there
@@ -1818,10 +1840,15 @@ if HAVE_NUMBA:
                                 )
                                 fc_ = _lawp(code, q, pen, v + dvs, vm, raw, pref[1])
                             else:
+                                # (pen = 1e-300: the law's powers there kept per exponent)
+                                if not q[1] == e_tiny:
+                                    pe_t0 = law_power(code, q, pen)
+                                    pe_t1 = law_power(code, q, pen * (1.0 + 1e-6))
+                                    e_tiny = q[1]
                                 if math.isnan(f0_):
-                                    f0_ = _lawf(code, q, pen, v, vm, raw)
-                                f1_ = _lawf(code, q, pen * (1.0 + 1e-6), v, vm, raw)
-                                fc_ = _lawf(code, q, pen, v + dvs, vm, raw)
+                                    f0_ = _lawp(code, q, pen, v, vm, raw, pe_t0)
+                                f1_ = _lawp(code, q, pen * (1.0 + 1e-6), v, vm, raw, pe_t1)
+                                fc_ = _lawp(code, q, pen, v + dvs, vm, raw, pe_t0)
                             keff = max((f1_ - f0_) / (pen * 1e-6), 0.0)
                             ceff = abs(fc_ - f0_) / dvs
                             wl = math.sqrt(keff / m + P[1])
@@ -2122,7 +2149,11 @@ if HAVE_NUMBA:
                             pref = refe
                             nref = 0
                             raw = False
-                            acc0 = _nlacc(P, code, q, m, d, vm, tau, u, v, raw)
+                            # (the partial step's end power is exact: its reference's, refe[1])
+                            if u > d:
+                                acc0 = _nlaccp(P, code, q, m, d, vm, tau, u, v, raw, refe[1])
+                            else:
+                                acc0 = _nlacc(P, code, q, m, d, vm, tau, u, v, raw)
                             nlk = 0
                             fnow = math.nan
                             kinked = True
