@@ -263,11 +263,17 @@ def power_far(r, pe0, cs, T, o):
     return fma(p, y * s, p)
 
 
+def _impact_damping(q, pen):
+    # q = (K, e, C_max, d_max): the damping coefficient STEP(pen, 0, 0, d_max, C_max) [N s/m]
+    # (pen / d_max as a product with the reciprocal: a constant of the law, hoisted out of a
+    # compiled loop; a division is ~3x the latency on the engine's stages' chain)
+    x = min(pen * (1.0 / q[3]), 1.0)
+    return q[2] * x * x * (3.0 - 2.0 * x)
+
+
 def _impact_at(q, pen, dv, pe):
-    # q = (K, e, C_max, d_max): P = max(0, K pen^e + STEP(pen, 0, 0, d_max, C_max) pen'),
-    # pe = pen^e, pen > 0
-    x = min(pen / q[3], 1.0)
-    return q[0] * pe + q[2] * x * x * (3.0 - 2.0 * x) * dv
+    # P = max(0, K pen^e + STEP(pen, 0, 0, d_max, C_max) pen'), pe = pen^e, pen > 0
+    return q[0] * pe + _impact_damping(q, pen) * dv
 
 
 def _impact(q, pen, dv, vm):
@@ -326,6 +332,25 @@ def law_force_raw_near(code, q, pen, x, dv, vm, ref, cs, T, o, exact):
     if code == 3:
         return _hertz_hysteresis_at(q, pen, dv, vm, power_near(pen, x, ref, cs, T, o, exact))
     return law_force_raw(code, q, pen, dv, vm)
+
+
+def law_parts_near(code, q, pen, x, vm, ref, cs, T, o, exact):
+    """:func:`law_force_raw_near` in its two parts, the force at zero rate and its slope in the
+    rate (``(f0, c1)`` [N, N s/m]: every law here is affine in ``pen'``, the force ``f0 + c1
+    pen'``), for the compiled engine's stages: their rate is the last to be known, and the
+    force then one fused multiply-add away. The same arguments as :func:`law_force_raw_near`
+    (no rate); ``(0, 0)`` at ``pen <= 0``."""
+    if pen <= 0.0:
+        return 0.0, 0.0
+    if code == 2:
+        return q[0] * power_near(pen, x, ref, cs, T, o, exact), _impact_damping(q, pen)
+    if code == 3:
+        f0 = q[0] * power_near(pen, x, ref, cs, T, o, exact)
+        # K pen^n (1 + alpha pen' / v-) = f0 + f0 (alpha / v-) pen' (no damping at v- <= 0)
+        return f0, (f0 * (q[2] / vm) if vm > 0.0 else 0.0)
+    if code == 1:
+        return q[0] * pen, q[1]
+    return 0.0, 0.0
 
 
 def law_force_raw_pe(code, q, pen, dv, vm, pe):
@@ -398,12 +423,14 @@ _FORCE_FUNCTIONS = (
     "power_far",
     "power_near",
     "_kelvin_voigt",
+    "_impact_damping",
     "_impact_at",
     "_impact",
     "_hertz_hysteresis_at",
     "_hertz_hysteresis",
     "law_force_raw",
     "law_force_raw_near",
+    "law_parts_near",
     "law_force_raw_pe",
     "law_power",
     "law_power_near",
@@ -415,7 +442,14 @@ _FORCE_FUNCTIONS = (
 #: Inlined in numba's IR into their callers (the stages' law with its power): left to LLVM,
 #: the law call with the anchors' table stayed a call (an array argument, reference-counted).
 _INLINE = frozenset(
-    ("_estrin10", "power_far", "power_near", "law_force_raw_near", "law_power_near")
+    (
+        "_estrin10",
+        "power_far",
+        "power_near",
+        "law_force_raw_near",
+        "law_parts_near",
+        "law_power_near",
+    )
 )
 _COMPILED: list[bool] = [False]
 

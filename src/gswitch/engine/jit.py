@@ -210,6 +210,7 @@ if HAVE_NUMBA:
     law_force_raw = _contact.law_force_raw  # compiled by the call above
     law_force_raw_near = _contact.law_force_raw_near
     law_force_raw_pe = _contact.law_force_raw_pe
+    law_parts_near = _contact.law_parts_near
     law_power = _contact.law_power
     law_power_near = _contact.law_power_near
     law_series = _contact.law_series
@@ -982,18 +983,21 @@ if HAVE_NUMBA:
     _A28 = np.ascontiguousarray(_A8 @ _A8)  # the Nystrom form's weights of the stages
 
     @jit_inline
-    def _stage8(P, code, q, im, d, vm, tau, c, h, s0, c0, u, v, du, x, sv, raw, ref, cs, KS, exact):
-        """One stage at ``tau + c h`` from its displacement ``du`` from ``u`` and the
-        weighted sum ``sv`` of the earlier stages' accelerations: its velocity, its
-        acceleration (:func:`_nlacc`, the forcing's phase by rotation from ``sin, cos`` at
-        ``tau``; ``im = 1 / m``: a product, not a division, on the stages' dependency chain)
-        and the law's force there (its power about the start's reference ``ref``: the
-        penetration ``u - d + du``, exact from ``u - d``, its relative change ``x = du / (u -
-        d)``, the caller's)."""
-        vv = _fma(h, sv, v)
+    def _stage8(P, code, q, im, d, vm, tau, c, h, s0, c0, u, du, x, vv, raw, ref, cs, KS, exact):
+        """One stage at ``tau + c h`` from its displacement ``du`` from ``u`` and its velocity
+        ``vv`` (the caller's): its acceleration (:func:`_nlacc`, the forcing's phase by
+        rotation from ``sin, cos`` at ``tau``; ``im = 1 / m``: a product, not a division, on
+        the stages' dependency chain) and the law's force there (its power about the start's
+        reference ``ref``: the penetration ``u - d + du``, exact from ``u - d``, its relative
+        change ``x = du / (u - d)``, the caller's; the force ``f0 + c1 vv`` from the law's
+        parts, :func:`gswitch.contact.law_parts_near`, in one fused multiply-add: the rate
+        is the last input known)."""
         sx, cx = _sincos_small(P[6] * c * h)
         us = u + du
-        fl = _lawn(code, q, (u - d) + du, x, vv, vm, raw, ref, cs, KS, exact)
+        f0, c1 = law_parts_near(code, q, (u - d) + du, x, vm, ref, cs, KS, _TAB, exact)
+        fl = _fma(c1, vv, f0)
+        if not (raw or fl > 0.0):
+            fl = 0.0
         f = _fma(P[3], _fma(c, h, tau), P[2])
         f = _fma(P[4], _fma(s0, cx, c0 * sx), f)
         f = _fma(P[5], _fma(c0, cx, -s0 * sx), f)
@@ -1037,7 +1041,9 @@ if HAVE_NUMBA:
             for j in range(st - 1):
                 s2 = _fma(_A28[st, j], KS[16 + j], s2)
                 sv = _fma(_A8[st, j], KS[16 + j], sv)
-            sv = _fma(_A8[st, st - 1], KS[15 + st], sv)
+            # the stage's velocity v + h sum A_j k_j, the last stage's term last (one fused
+            # multiply-add after it, on the stages' chain)
+            vv = _fma(h * _A8[st, st - 1], KS[15 + st], _fma(h, sv, v))
             du = _fma(_C8[st], hv, hh * s2)
             # its relative change from the start's penetration, from s2 directly (the power
             # waits for one multiply-add after the stage before last, not three)
@@ -1055,10 +1061,9 @@ if HAVE_NUMBA:
                 s0,
                 c0,
                 u,
-                v,
                 du,
                 x,
-                sv,
+                vv,
                 raw,
                 ref,
                 cs,
@@ -1167,10 +1172,9 @@ if HAVE_NUMBA:
                 s0,
                 c0,
                 u,
-                v,
                 h * su,
                 h * su * ref[0],
-                sv,
+                _fma(h, sv, v),
                 raw,
                 ref,
                 cs,
