@@ -1031,6 +1031,10 @@ if HAVE_NUMBA:
         KS[16] = a0
         fmin = math.inf
         fmax = 0.0
+        # the last two stages' accelerations carried in registers (the stages' chain runs
+        # through them: no store and load of KS on it)
+        k1 = a0
+        k2 = 0.0
         for st in range(1, 12):
             # the stage's displacement from u in Nystrom form, c h v + h^2 sum (A A)_j k_j (the
             # same as h sum A_j v_j in exact arithmetic): it depends on the stages before the
@@ -1038,12 +1042,15 @@ if HAVE_NUMBA:
             # 0 * k adds exactly nothing)
             s2 = 0.0
             sv = 0.0
-            for j in range(st - 1):
+            for j in range(st - 2):
                 s2 = _fma(_A28[st, j], KS[16 + j], s2)
                 sv = _fma(_A8[st, j], KS[16 + j], sv)
+            if st >= 2:
+                s2 = _fma(_A28[st, st - 2], k2, s2)
+                sv = _fma(_A8[st, st - 2], k2, sv)
             # the stage's velocity v + h sum A_j k_j, the last stage's term last (one fused
             # multiply-add after it, on the stages' chain)
-            vv = _fma(h * _A8[st, st - 1], KS[15 + st], _fma(h, sv, v))
+            vv = _fma(h * _A8[st, st - 1], k1, _fma(h, sv, v))
             du = _fma(_C8[st], hv, hh * s2)
             # its relative change from the start's penetration, from s2 directly (the power
             # waits for one multiply-add after the stage before last, not three)
@@ -1072,6 +1079,8 @@ if HAVE_NUMBA:
             )
             KS[st] = ku
             KS[16 + st] = kv
+            k2 = k1
+            k1 = kv
             fmin = min(fmin, fl)
             fmax = max(fmax, fl)
         bu = 0.0
