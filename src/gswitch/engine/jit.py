@@ -210,6 +210,7 @@ if HAVE_NUMBA:
     law_force_raw = _contact.law_force_raw  # compiled by the call above
     law_force_raw_near = _contact.law_force_raw_near
     law_force_raw_pe = _contact.law_force_raw_pe
+    law_parts_near = _contact.law_parts_near
     law_power = _contact.law_power
     law_power_near = _contact.law_power_near
     law_series = _contact.law_series
@@ -942,6 +943,14 @@ if HAVE_NUMBA:
         return f - 2.0 * P[0] * v - P[1] * u - _lawf(code, q, u - d, v, vm, raw) / m
 
     @jit
+    def _nlaccp(P, code, q, m, d, vm, tau, u, v, raw, pe):
+        """:func:`_nlacc` at ``u > d`` with the law's power ``pe`` of ``u - d`` given (the same
+        numbers where ``pe`` is :func:`gswitch.contact.law_power`'s)."""
+        w = P[6]
+        f = P[2] + P[3] * tau + P[4] * math.sin(w * tau) + P[5] * math.cos(w * tau)
+        return f - 2.0 * P[0] * v - P[1] * u - _lawp(code, q, u - d, v, vm, raw, pe) / m
+
+    @jit
     def _sincos_small(x):
         """``sin x, cos x``: Taylor to x^9 / x^10 below |x| = 0.05 (error < 3e-20), else math.
         Horner in ``x^2`` with the reciprocal factorials (no division: the stages call it)."""
@@ -974,18 +983,21 @@ if HAVE_NUMBA:
     _A28 = np.ascontiguousarray(_A8 @ _A8)  # the Nystrom form's weights of the stages
 
     @jit_inline
-    def _stage8(P, code, q, im, d, vm, tau, c, h, s0, c0, u, v, du, x, sv, raw, ref, cs, KS, exact):
-        """One stage at ``tau + c h`` from its displacement ``du`` from ``u`` and the
-        weighted sum ``sv`` of the earlier stages' accelerations: its velocity, its
-        acceleration (:func:`_nlacc`, the forcing's phase by rotation from ``sin, cos`` at
-        ``tau``; ``im = 1 / m``: a product, not a division, on the stages' dependency chain)
-        and the law's force there (its power about the start's reference ``ref``: the
-        penetration ``u - d + du``, exact from ``u - d``, its relative change ``x = du / (u -
-        d)``, the caller's)."""
-        vv = _fma(h, sv, v)
+    def _stage8(P, code, q, im, d, vm, tau, c, h, s0, c0, u, du, x, vv, raw, ref, cs, KS, exact):
+        """One stage at ``tau + c h`` from its displacement ``du`` from ``u`` and its velocity
+        ``vv`` (the caller's): its acceleration (:func:`_nlacc`, the forcing's phase by
+        rotation from ``sin, cos`` at ``tau``; ``im = 1 / m``: a product, not a division, on
+        the stages' dependency chain) and the law's force there (its power about the start's
+        reference ``ref``: the penetration ``u - d + du``, exact from ``u - d``, its relative
+        change ``x = du / (u - d)``, the caller's; the force ``f0 + c1 vv`` from the law's
+        parts, :func:`gswitch.contact.law_parts_near`, in one fused multiply-add: the rate
+        is the last input known)."""
         sx, cx = _sincos_small(P[6] * c * h)
         us = u + du
-        fl = _lawn(code, q, (u - d) + du, x, vv, vm, raw, ref, cs, KS, exact)
+        f0, c1 = law_parts_near(code, q, (u - d) + du, x, vm, ref, cs, KS, _TAB, exact)
+        fl = _fma(c1, vv, f0)
+        if not (raw or fl > 0.0):
+            fl = 0.0
         f = _fma(P[3], _fma(c, h, tau), P[2])
         f = _fma(P[4], _fma(s0, cx, c0 * sx), f)
         f = _fma(P[5], _fma(c0, cx, -s0 * sx), f)
@@ -1019,6 +1031,10 @@ if HAVE_NUMBA:
         KS[16] = a0
         fmin = math.inf
         fmax = 0.0
+        # the last two stages' accelerations carried in registers (the stages' chain runs
+        # through them: no store and load of KS on it)
+        k1 = a0
+        k2 = 0.0
         for st in range(1, 12):
             # the stage's displacement from u in Nystrom form, c h v + h^2 sum (A A)_j k_j (the
             # same as h sum A_j v_j in exact arithmetic): it depends on the stages before the
@@ -1026,10 +1042,15 @@ if HAVE_NUMBA:
             # 0 * k adds exactly nothing)
             s2 = 0.0
             sv = 0.0
-            for j in range(st - 1):
+            for j in range(st - 2):
                 s2 = _fma(_A28[st, j], KS[16 + j], s2)
                 sv = _fma(_A8[st, j], KS[16 + j], sv)
-            sv = _fma(_A8[st, st - 1], KS[15 + st], sv)
+            if st >= 2:
+                s2 = _fma(_A28[st, st - 2], k2, s2)
+                sv = _fma(_A8[st, st - 2], k2, sv)
+            # the stage's velocity v + h sum A_j k_j, the last stage's term last (one fused
+            # multiply-add after it, on the stages' chain)
+            vv = _fma(h * _A8[st, st - 1], k1, _fma(h, sv, v))
             du = _fma(_C8[st], hv, hh * s2)
             # its relative change from the start's penetration, from s2 directly (the power
             # waits for one multiply-add after the stage before last, not three)
@@ -1047,10 +1068,9 @@ if HAVE_NUMBA:
                 s0,
                 c0,
                 u,
-                v,
                 du,
                 x,
-                sv,
+                vv,
                 raw,
                 ref,
                 cs,
@@ -1059,6 +1079,8 @@ if HAVE_NUMBA:
             )
             KS[st] = ku
             KS[16 + st] = kv
+            k2 = k1
+            k1 = kv
             fmin = min(fmin, fl)
             fmax = max(fmax, fl)
         bu = 0.0
@@ -1159,10 +1181,9 @@ if HAVE_NUMBA:
                 s0,
                 c0,
                 u,
-                v,
                 h * su,
                 h * su * ref[0],
-                sv,
+                _fma(h, sv, v),
                 raw,
                 ref,
                 cs,
@@ -1513,6 +1534,12 @@ if HAVE_NUMBA:
                 yy = yb - gb * (yb - ya) / (gb - ga)
                 if not lo < yy < hi:
                     break
+                if code == 2 or code == 3:
+                    # a power law at zero rate (Impact, the Hertz hysteresis law): the log of
+                    # its force work is linear in log pen, the secant's root is the root (its
+                    # check, ~1e-13, not evaluated: the same step)
+                    y = yy
+                    break
                 ya = yb
                 ga = gb
                 yb = yy
@@ -1619,6 +1646,11 @@ if HAVE_NUMBA:
         fs_a = math.nan
         fs_b = math.nan
         pser = law_series(code, (0.0, 1.0, 0.0, 1.0))
+        # the law's powers at the step cap's penetration 1e-300 (a contact's first step), and
+        # the exponent they are for
+        e_tiny = math.nan
+        pe_t0 = 0.0
+        pe_t1 = 0.0
         for row in range(idx.shape[0]):
             i = idx[row]
             m = ms[i]
@@ -1746,8 +1778,11 @@ if HAVE_NUMBA:
                     # (``raw``) the smooth unclamped law is integrated and its zero is located as
                     # an event; past it the clamped law, until the force is positive at a step end
                     scale_v = max(abs(vm), d * P[17])
-                    acc0 = _nlacc(P, code, q, m, d, vm, tau, u, v, raw)
                     pref = power_ref(u - d, pser)  # the law power's reference at the state
+                    if u > d:  # (a phase edge in contact) its power once, for both
+                        acc0 = _nlaccp(P, code, q, m, d, vm, tau, u, v, raw, pref[1])
+                    else:
+                        acc0 = _nlacc(P, code, q, m, d, vm, tau, u, v, raw)
                     nref = 0  # accepted steps since the reference's power was exact
                     # the stored steps belong to the previous phase (its times and forcing): a
                     # maximum at the phase start is taken at its value there
@@ -1818,10 +1853,15 @@ if HAVE_NUMBA:
                                 )
                                 fc_ = _lawp(code, q, pen, v + dvs, vm, raw, pref[1])
                             else:
+                                # (pen = 1e-300: the law's powers there kept per exponent)
+                                if not q[1] == e_tiny:
+                                    pe_t0 = law_power(code, q, pen)
+                                    pe_t1 = law_power(code, q, pen * (1.0 + 1e-6))
+                                    e_tiny = q[1]
                                 if math.isnan(f0_):
-                                    f0_ = _lawf(code, q, pen, v, vm, raw)
-                                f1_ = _lawf(code, q, pen * (1.0 + 1e-6), v, vm, raw)
-                                fc_ = _lawf(code, q, pen, v + dvs, vm, raw)
+                                    f0_ = _lawp(code, q, pen, v, vm, raw, pe_t0)
+                                f1_ = _lawp(code, q, pen * (1.0 + 1e-6), v, vm, raw, pe_t1)
+                                fc_ = _lawp(code, q, pen, v + dvs, vm, raw, pe_t0)
                             keff = max((f1_ - f0_) / (pen * 1e-6), 0.0)
                             ceff = abs(fc_ - f0_) / dvs
                             wl = math.sqrt(keff / m + P[1])
@@ -2122,7 +2162,11 @@ if HAVE_NUMBA:
                             pref = refe
                             nref = 0
                             raw = False
-                            acc0 = _nlacc(P, code, q, m, d, vm, tau, u, v, raw)
+                            # (the partial step's end power is exact: its reference's, refe[1])
+                            if u > d:
+                                acc0 = _nlaccp(P, code, q, m, d, vm, tau, u, v, raw, refe[1])
+                            else:
+                                acc0 = _nlacc(P, code, q, m, d, vm, tau, u, v, raw)
                             nlk = 0
                             fnow = math.nan
                             kinked = True
