@@ -358,6 +358,19 @@ if HAVE_NUMBA:
     @jit_inline
     def _eval_sc(P, tau):
         """Displacement, velocity and ``sin, cos`` of the forcing phase ``w tau``."""
+        sw, cw = _forcing_sc(P[6], tau)
+        u, v = _eval_with(P, tau, sw, cw)
+        return u, v, sw, cw
+
+    @jit_inline
+    def _forcing_sc(w, tau):
+        """``sin, cos`` of the forcing phase ``w tau`` (0 and 1 for an unforced phase)."""
+        return (math.sin(w * tau) if w != 0.0 else 0.0), (math.cos(w * tau) if w != 0.0 else 1.0)
+
+    @jit_inline
+    def _eval_with(P, tau, sw, cw):
+        """Displacement and velocity of the phase at ``tau``, given ``sw, cw`` of
+        :func:`_forcing_sc` (two phases under the same forcing share them)."""
         sig = P[0]
         wn2 = P[1]
         w = P[6]
@@ -395,12 +408,10 @@ if HAVE_NUMBA:
                 iS = 1.0 / Sig
                 u += -S * iS * (tau * cS * sc - swn / wn) + C * iS * tau * sS * sc
                 v += S * w * iS * tau * sS * sc + C * iS * (w * tau * cS * sc + swn)
-        sw = math.sin(w * tau) if w != 0.0 else 0.0
-        cw = math.cos(w * tau) if w != 0.0 else 1.0
         if P[10] < 0.5:
             u += P[13] * sw + P[14] * cw
             v += w * (P[13] * cw - P[14] * sw)
-        return u, v, sw, cw
+        return u, v
 
     @jit_inline
     def _derivs(P, tau):
@@ -408,7 +419,13 @@ if HAVE_NUMBA:
 
         Higher derivatives from the equation itself, ``u^(n+2) = f^(n) - 2 sig u^(n+1) - wn2
         u^(n)``."""
-        u, v, sw, cw = _eval_sc(P, tau)
+        sw, cw = _forcing_sc(P[6], tau)
+        return _derivs_with(P, tau, sw, cw)
+
+    @jit_inline
+    def _derivs_with(P, tau, sw, cw):
+        """:func:`_derivs` given ``sw, cw`` of :func:`_forcing_sc`."""
+        u, v = _eval_with(P, tau, sw, cw)
         w = P[6]
         a1 = P[4] * sw + P[5] * cw  # S sin + C cos
         b1 = P[4] * cw - P[5] * sw  # its derivative / w
@@ -626,8 +643,14 @@ if HAVE_NUMBA:
     phase_coefficients = _make
     #: ``phase_state(P, tau)`` -> ``(u, u')``
     phase_state = _eval
+    #: ``phase_state_with(P, tau, sw, cw)``: the same given the forcing's ``sin, cos``
+    phase_state_with = _eval_with
     #: ``phase_derivatives(P, tau)`` -> ``(D, F)``: ``u^(n)``, n = 0..7, forcing ``f^(n)``, n = 0..5
     phase_derivatives = _derivs
+    #: ``phase_derivatives_with(P, tau, sw, cw)``: the same given the forcing's ``sin, cos``
+    phase_derivatives_with = _derivs_with
+    #: ``forcing_sincos(w, tau)`` -> ``(sin w tau, cos w tau)`` as the phase functions take them
+    forcing_sincos = _forcing_sc
     #: ``phase_bounds(P, a, b)`` -> 14 bounds of ``|u^(n)|`` and ``|f^(n)|`` over ``[a, b]``
     phase_bounds = _ubounds
     #: ``cubic_max(ga, pa, gb, pb, h)`` -> maximum of the cubic Hermite interpolant and its place

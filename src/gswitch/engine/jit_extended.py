@@ -330,12 +330,13 @@ if HAVE_NUMBA:
     from ..contact import compiled as _compiled_laws
     from ..fma import fma as _fma
     from .jit import cubic_max as _cubic_max
+    from .jit import forcing_sincos as _lin_sc
     from .jit import halley_step as _halley_step
     from .jit import overflow_room as _overflow_room
     from .jit import phase_bounds as _lin_bounds
     from .jit import phase_coefficients as _lin_make
-    from .jit import phase_derivatives as _lin_derivs
-    from .jit import phase_state as _lin_eval
+    from .jit import phase_derivatives_with as _lin_derivs_with
+    from .jit import phase_state_with as _lin_eval_with
     from .jit import sincos_small as _sincos_small
     from .jit import unowned as _unowned
 
@@ -1151,8 +1152,11 @@ if HAVE_NUMBA:
 
     @jit
     def _free_derivs(Pu, Pw, tau):
-        """``(Du, Dw)`` of the two free bodies (:func:`_ph_derivs`)."""
-        return _lin_derivs(Pu, tau)[0], _lin_derivs(Pw, tau)[0]
+        """``(Du, Dw)`` of the two free bodies (:func:`_ph_derivs`); one ``sin, cos`` of the
+        forcing's phase for both (the same piece drives them: :func:`_free_phase` gives both
+        its ``w``)."""
+        sw, cw = _lin_sc(Pu[6], tau)
+        return _lin_derivs_with(Pu, tau, sw, cw)[0], _lin_derivs_with(Pw, tau, sw, cw)[0]
 
     @jit
     def _modal_derivs(Md, tau):
@@ -1273,9 +1277,10 @@ if HAVE_NUMBA:
     def _ph_state(ph, tau):
         """The state ``(u, u', w, w')`` of the phase at ``tau``."""
         cf, Pu, Pw, M = ph
-        if cf == 1:
-            u, v = _lin_eval(Pu, tau)
-            w, wd = _lin_eval(Pw, tau)
+        if cf == 1:  # one sin, cos of the forcing for both (:func:`_free_derivs`)
+            sw, cw = _lin_sc(Pu[6], tau)
+            u, v = _lin_eval_with(Pu, tau, sw, cw)
+            w, wd = _lin_eval_with(Pw, tau, sw, cw)
         else:
             Du, Dw = _modal_derivs(M[0], tau)
             u = Du[0]
