@@ -986,21 +986,23 @@ if HAVE_NUMBA:
     def _stage8(P, code, q, im, d, vm, tau, c, h, s0, c0, u, du, x, vv, raw, ref, cs, KS, exact):
         """One stage at ``tau + c h`` from its displacement ``du`` from ``u`` and its velocity
         ``vv`` (the caller's): its acceleration (:func:`_nlacc`, the forcing's phase by
-        rotation from ``sin, cos`` at ``tau``; ``im = 1 / m``: a product, not a division, on
-        the stages' dependency chain) and the law's force there (its power about the start's
-        reference ``ref``: the penetration ``u - d + du``, exact from ``u - d``, its relative
-        change ``x = du / (u - d)``, the caller's; the force ``f0 + c1 vv`` from the law's
-        parts, :func:`gswitch.contact.law_parts_near`, in one fused multiply-add: the rate
-        is the last input known)."""
-        sx, cx = _sincos_small(P[6] * c * h)
+        rotation from ``sin, cos`` at ``tau``, not taken where the sinusoid's amplitudes are
+        zero, after a half-sine: its terms add exactly nothing; ``im = 1 / m``: a product, not
+        a division, on the stages' dependency chain) and the law's force there (its power
+        about the start's reference ``ref``: the penetration ``u - d + du``, exact from ``u -
+        d``, its relative change ``x = du / (u - d)``, the caller's; the force ``f0 + c1 vv``
+        from the law's parts, :func:`gswitch.contact.law_parts_near`, in one fused
+        multiply-add: the rate is the last input known)."""
         us = u + du
         f0, c1 = law_parts_near(code, q, (u - d) + du, x, vm, ref, cs, KS, _TAB, exact)
         fl = _fma(c1, vv, f0)
         if not (raw or fl > 0.0):
             fl = 0.0
         f = _fma(P[3], _fma(c, h, tau), P[2])
-        f = _fma(P[4], _fma(s0, cx, c0 * sx), f)
-        f = _fma(P[5], _fma(c0, cx, -s0 * sx), f)
+        if P[4] != 0.0 or P[5] != 0.0:
+            sx, cx = _sincos_small(P[6] * c * h)
+            f = _fma(P[4], _fma(s0, cx, c0 * sx), f)
+            f = _fma(P[5], _fma(c0, cx, -s0 * sx), f)
         f = _fma(-2.0 * P[0], vv, f)
         return vv, _fma(-fl, im, _fma(-P[1], us, f)), fl
 
@@ -1020,8 +1022,9 @@ if HAVE_NUMBA:
         exact if ``pex``, else by the same series or table about the start (exact outside
         their reach), and the end's reference is returned last (the next step's)."""
         w = P[6]
-        s0 = math.sin(w * tau)
-        c0 = math.cos(w * tau)
+        trig = P[4] != 0.0 or P[5] != 0.0  # the forcing's sinusoid (none after a half-sine)
+        s0 = math.sin(w * tau) if trig else 0.0
+        c0 = math.cos(w * tau) if trig else 1.0
         im = 1.0 / m
         hv = h * v
         hh = h * h
@@ -1098,7 +1101,6 @@ if HAVE_NUMBA:
             e3v = _fma(_E38[j], KS[16 + j], e3v)
         un = _fma(h, bu, u)
         vn = _fma(h, bv, v)
-        sx, cx = _sincos_small(w * h)
         pn = un - d
         # the end's power (the next step's reference): exact if asked (``pex``), else by the
         # series or the anchors about the start (``un - u`` exact), exact outside their reach
@@ -1109,8 +1111,10 @@ if HAVE_NUMBA:
             pe = law_power(code, q, pn)
         fend = _lawp(code, q, pn, vn, vm, raw, pe)
         f = _fma(P[3], tau + h, P[2])
-        f = _fma(P[4], _fma(s0, cx, c0 * sx), f)
-        f = _fma(P[5], _fma(c0, cx, -s0 * sx), f)
+        if trig:
+            sx, cx = _sincos_small(w * h)
+            f = _fma(P[4], _fma(s0, cx, c0 * sx), f)
+            f = _fma(P[5], _fma(c0, cx, -s0 * sx), f)
         acc1 = _fma(-fend, im, _fma(-P[1], un, _fma(-2.0 * P[0], vn, f)))
         du = math.sqrt(e5u * e5u + 0.01 * e3u * e3u)
         dv = math.sqrt(e5v * e5v + 0.01 * e3v * e3v)
@@ -1157,8 +1161,9 @@ if HAVE_NUMBA:
         KS[12] = vn
         KS[28] = a1
         w = P[6]
-        s0 = math.sin(w * tau)
-        c0 = math.cos(w * tau)
+        trig = P[4] != 0.0 or P[5] != 0.0  # the forcing's sinusoid (none after a half-sine)
+        s0 = math.sin(w * tau) if trig else 0.0
+        c0 = math.cos(w * tau) if trig else 1.0
         im = 1.0 / m
         for st in range(13, 16):
             su = 0.0
