@@ -891,11 +891,12 @@ if HAVE_NUMBA:
     def _log2c(x):
         """``log2 x`` for a normal ``x > 0``, coarse: the binary exponent plus a cubic in the
         mantissa's fraction ``f`` (exact at ``f = 0`` and 1, continuous and increasing, within
-        9e-4). For the step controller, whose factor ``err^-a`` it makes within ``a 6e-4``
-        relative: no ``log`` call on the chain from one step to the next."""
+        9e-4; Horner's scheme in fused multiply-adds). For the step controller, whose factor
+        ``err^-a`` it makes within ``a 6e-4`` relative: no ``log`` call on the chain from one
+        step to the next."""
         b = np.float64(x).view(np.int64)
         f = np.int64((b & 0x000FFFFFFFFFFFFF) | 0x3FF0000000000000).view(np.float64) - 1.0
-        return float((b >> 52) - 1023) + f * (_L2A + f * (_L2B + f * _L2C))
+        return _fma(f, _fma(f, _fma(f, _L2C, _L2B), _L2A), float((b >> 52) - 1023))
 
     @jit_inline
     def _exp2c(y):
@@ -905,7 +906,7 @@ if HAVE_NUMBA:
         n = math.floor(y)
         f = y - n
         s = np.int64((int(n) + 1023) << 52).view(np.float64)
-        return s * (1.0 + f * (_E2A + f * (_E2B + f * _E2C)))
+        return s * _fma(f, _fma(f, _fma(f, _E2C, _E2B), _E2A), 1.0)
 
     @jit
     def _lawf(code, q, pen, dv, vm, raw):
@@ -983,35 +984,36 @@ if HAVE_NUMBA:
     _A28 = np.ascontiguousarray(_A8 @ _A8)  # the Nystrom form's weights of the stages
 
     @jit_inline
-    def _stage8(P, code, q, im, d, vm, tau, c, h, s0, c0, u, du, x, vv, raw, ref, cs, KS, exact):
+    def _stage8(P, code, q, im, d, vm, tau, c, h, al, be, u, du, x, vv, raw, ref, cs, KS, exact):
         """One stage at ``tau + c h`` from its displacement ``du`` from ``u`` and its velocity
-        ``vv`` (the caller's): its acceleration (:func:`_nlacc`, the forcing's phase by
-        rotation from ``sin, cos`` at ``tau``, not taken where the sinusoid's amplitudes are
-        zero, after a half-sine: its terms add exactly nothing; ``im = 1 / m``: a product, not
-        a division, on the stages' dependency chain) and the law's force there (its power
-        about the start's reference ``ref``: the penetration ``u - d + du``, exact from ``u -
-        d``, its relative change ``x = du / (u - d)``, the caller's; the force ``f0 + c1 vv``
-        from the law's parts, :func:`gswitch.contact.law_parts_near`, in one fused
-        multiply-add: the rate is the last input known)."""
+        ``vv`` (the caller's): its acceleration (:func:`_nlacc`, the forcing's sinusoid ``S sin
+        w t + C cos w t`` as ``al cos w c h + be sin w c h``, ``al, be`` its value and
+        derivative over ``w`` at ``tau``, the caller's, the phase by rotation; not taken where
+        both are zero, after a half-sine; ``im = 1 / m``: a product, not a division, on the
+        stages' dependency chain) and the law's force there (its power about the start's
+        reference ``ref``: the penetration ``u - d + du``, exact from ``u - d``, its relative
+        change ``x = du / (u - d)``, the caller's; the force ``f0 + c1 vv`` from the law's
+        parts, :func:`gswitch.contact.law_parts_near`, in one fused multiply-add: the rate
+        is the last input known)."""
         us = u + du
         f0, c1 = law_parts_near(code, q, (u - d) + du, x, vm, ref, cs, KS, _TAB, exact)
         fl = _fma(c1, vv, f0)
         if not (raw or fl > 0.0):
             fl = 0.0
         f = _fma(P[3], _fma(c, h, tau), P[2])
-        if P[4] != 0.0 or P[5] != 0.0:
+        if al != 0.0 or be != 0.0:
             sx, cx = _sincos_small(P[6] * c * h)
-            f = _fma(P[4], _fma(s0, cx, c0 * sx), f)
-            f = _fma(P[5], _fma(c0, cx, -s0 * sx), f)
+            f = _fma(al, cx, _fma(be, sx, f))
         f = _fma(-2.0 * P[0], vv, f)
         return vv, _fma(-fl, im, _fma(-P[1], us, f)), fl
 
     @jit_inline
     def _dop853_body(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, pex, exact):
         """One Dormand-Prince 8(5,3) step of ``u'' = _nlacc`` from ``(u, v)`` (``a0 = u''``):
-        the 8th-order state, the error estimate of each component (the 5th-order estimate
-        corrected by the 3rd-order one, ``e5 |e5| / hypot(e5, e3 / 10)``, as in DOP853), the
-        acceleration and the contact force at the end (FSAL) and an extreme force of the
+        the 8th-order state, the square of each component's error estimate (the 5th-order
+        estimate corrected by the 3rd-order one, ``h e5 |e5| / hypot(e5, e3 / 10)``, as in
+        DOP853; squared: no square root), the acceleration and the contact force at the end
+        (FSAL) and an extreme force of the
         stages: the least on the unclamped branch ``raw`` (below zero: a kink may lie), the
         largest on the clamped one (above zero: the force rises inside). ``KS``: the
         stages, kept for :func:`_dense`. The stages' law power is its series ``cs``
@@ -1022,9 +1024,15 @@ if HAVE_NUMBA:
         exact if ``pex``, else by the same series or table about the start (exact outside
         their reach), and the end's reference is returned last (the next step's)."""
         w = P[6]
-        trig = P[4] != 0.0 or P[5] != 0.0  # the forcing's sinusoid (none after a half-sine)
-        s0 = math.sin(w * tau) if trig else 0.0
-        c0 = math.cos(w * tau) if trig else 1.0
+        # the forcing's sinusoid at tau + t as al cos wt + be sin wt (none after a half-sine:
+        # no sin, cos taken)
+        al = 0.0
+        be = 0.0
+        if P[4] != 0.0 or P[5] != 0.0:
+            s0 = math.sin(w * tau)
+            c0 = math.cos(w * tau)
+            al = _fma(P[4], s0, P[5] * c0)
+            be = _fma(P[4], c0, -P[5] * s0)
         im = 1.0 / m
         hv = h * v
         hh = h * h
@@ -1068,8 +1076,8 @@ if HAVE_NUMBA:
                 tau,
                 _C8[st],
                 h,
-                s0,
-                c0,
+                al,
+                be,
                 u,
                 du,
                 x,
@@ -1111,17 +1119,20 @@ if HAVE_NUMBA:
             pe = law_power(code, q, pn)
         fend = _lawp(code, q, pn, vn, vm, raw, pe)
         f = _fma(P[3], tau + h, P[2])
-        if trig:
+        if al != 0.0 or be != 0.0:
             sx, cx = _sincos_small(w * h)
-            f = _fma(P[4], _fma(s0, cx, c0 * sx), f)
-            f = _fma(P[5], _fma(c0, cx, -s0 * sx), f)
+            f = _fma(al, cx, _fma(be, sx, f))
         acc1 = _fma(-fend, im, _fma(-P[1], un, _fma(-2.0 * P[0], vn, f)))
-        du = math.sqrt(e5u * e5u + 0.01 * e3u * e3u)
-        dv = math.sqrt(e5v * e5v + 0.01 * e3v * e3v)
-        eu = h * e5u * abs(e5u) / du if du > 0.0 else 0.0
-        ev = h * e5v * abs(e5v) / dv if dv > 0.0 else 0.0
+        # the errors' squares (h e5^2)^2 / (e5^2 + e3^2 / 100): no square root and one division
+        # on the chain from the last stage to the next step's size
+        du = _fma(0.01 * e3u, e3u, e5u * e5u)
+        dv = _fma(0.01 * e3v, e3v, e5v * e5v)
+        nu = h * (e5u * e5u)
+        nv = h * (e5v * e5v)
+        eu2 = nu * nu / du if du > 0.0 else 0.0
+        ev2 = nv * nv / dv if dv > 0.0 else 0.0
         refn = power_ref_at(pn if pn > 0.0 else math.nan, pe, cs)
-        return un, vn, eu, ev, acc1, fend, (fmin if raw else fmax), refn
+        return un, vn, eu2, ev2, acc1, fend, (fmin if raw else fmax), refn
 
     @jit
     def _dop853(P, code, q, m, d, vm, tau, u, v, a0, h, KS, raw, cs, ref, pex):
@@ -1161,9 +1172,14 @@ if HAVE_NUMBA:
         KS[12] = vn
         KS[28] = a1
         w = P[6]
-        trig = P[4] != 0.0 or P[5] != 0.0  # the forcing's sinusoid (none after a half-sine)
-        s0 = math.sin(w * tau) if trig else 0.0
-        c0 = math.cos(w * tau) if trig else 1.0
+        # the forcing's sinusoid at tau + t, al cos wt + be sin wt (none after a half-sine)
+        al = 0.0
+        be = 0.0
+        if P[4] != 0.0 or P[5] != 0.0:
+            s0 = math.sin(w * tau)
+            c0 = math.cos(w * tau)
+            al = _fma(P[4], s0, P[5] * c0)
+            be = _fma(P[4], c0, -P[5] * s0)
         im = 1.0 / m
         for st in range(13, 16):
             su = 0.0
@@ -1183,8 +1199,8 @@ if HAVE_NUMBA:
                 tau,
                 _C8X[st - 13],
                 h,
-                s0,
-                c0,
+                al,
+                be,
                 u,
                 h * su,
                 h * su * ref[0],
@@ -1783,6 +1799,7 @@ if HAVE_NUMBA:
                     # (``raw``) the smooth unclamped law is integrated and its zero is located as
                     # an event; past it the clamped law, until the force is positive at a step end
                     scale_v = max(abs(vm), d * P[17])
+                    itv2 = 1.0 / ((rtol * scale_v) * (rtol * scale_v))  # the rate's tolerance^-2
                     pref = power_ref(u - d, pser)  # the law power's reference at the state
                     if u > d:  # (a phase edge in contact) its power once, for both
                         acc0 = _nlaccp(P, code, q, m, d, vm, tau, u, v, raw, pref[1])
@@ -1810,7 +1827,7 @@ if HAVE_NUMBA:
                             fs_b,
                         )
                     sep = False
-                    lerrold = _LOG1EM4  # log2 of the last accepted step's error (PI control)
+                    lerrold = 2.0 * _LOG1EM4  # log2 of the last accepted step's error^2 (PI)
                     nlk = 0
                     pen_cap = 0.0
                     hmax = 0.0
@@ -1877,34 +1894,35 @@ if HAVE_NUMBA:
                         # the end's power exact every 8th accepted step (else by the series about
                         # the start: the references' chain of roundings is restarted)
                         pex = nref >= 7
-                        un, vn, eu, ev, acc1, fend, fext, refn = _step8(
+                        un, vn, eu2, ev2, acc1, fend, fext, refn = _step8(
                             P, code, q, m, d, vm, tau, u, v, acc0, h, SK, raw, pser, pref, pex
                         )
+                        # the error's square (the tolerances' reciprocal squares: off the chain
+                        # from the stages, with the end's state; the rate's once a phase)
                         dl = abs(un - d)
-                        err = max(
-                            abs(eu) / (rtol * (d + dl) * 1e-3 + rtol * dl),
-                            abs(ev) / (rtol * scale_v),
-                        )
-                        if not math.isfinite(err):
-                            err = 1e10
+                        tu = rtol * (d + dl) * 1e-3 + rtol * dl
+                        err2 = max(eu2 * (1.0 / (tu * tu)), ev2 * itv2)
+                        if not math.isfinite(err2):
+                            err2 = 1e20
                         # PI control (Hairer's, beta 0.04): err^-(1/8 - 0.2 beta) errold^beta in the
                         # transient and past the kink; in the release (pressed, v <= 0: the error
                         # falls as the force relaxes) DOP853's standard err^-(1/8) (beta 0), which
                         # lets the step follow the falling error sooner (measured: fewer steps)
-                        # (by the coarse log2, exp2: the factor within ~2e-4, no log, exp calls)
-                        lerr = _log2c(max(err, 1e-10))
+                        # (by the coarse log2, exp2 of err^2, lerr and lerrold its log2: the factor
+                        # within ~2e-4, no log, exp calls)
+                        lerr = _log2c(max(err2, 1e-20))
                         if v > 0.0 or not raw:
-                            fac = min(max(0.9 * _exp2c(-0.117 * lerr + 0.04 * lerrold), 0.2), 5.0)
+                            fac = min(max(0.9 * _exp2c(-0.0585 * lerr + 0.02 * lerrold), 0.2), 5.0)
                         else:
-                            fac = min(max(0.9 * _exp2c(-0.125 * lerr), 0.2), 5.0)
-                        if err > 1.0:
+                            fac = min(max(0.9 * _exp2c(-0.0625 * lerr), 0.2), 5.0)
+                        if err2 > 1.0:
                             hnl = h * min(fac, 0.9)
                             if h < 1e-15 * max(t0 + tau, Tn):
                                 status = 2
                                 break
                             continue
                         hnl = min(h * fac, hmax * 4.0)
-                        lerrold = max(lerr, _LOG1EM4)
+                        lerrold = max(lerr, 2.0 * _LOG1EM4)
                         frac = 1.0
                         # the step's row of SS: the rows alternate (row sc this step's, 1 - sc the
                         # previous one's: no copy); its dense output is computed when an event or
