@@ -24,7 +24,9 @@ crest event for the maximum displacement; on a random subset of the cases.
 Floor: the closure time of the same cases from the closed form of the contact-free linear
 model (the paper's Eq. 3 and its free residual), vectorised with numpy over the batch (a grid
 for the first crossing, then Newton): no engine can find a closure faster than evaluating
-it. Reported as the ratio of the engine's time per case to this floor.
+it. Reported as the ratio of the engine's time per case to this floor. The floor's grid steps
+over a grazing closure (one case of the 10,000: 316.5 g / 227 us, a crest 1.2e-4 of the gap
+above it, at 1.95 ms); the count of such cases is printed beside it.
 
 Memory: the bytes per case of the summary outputs the engine returns (every per-case array
 plus the contact intervals it stores), from the arrays' ``nbytes``.
@@ -214,7 +216,7 @@ def bench(law, force, peaks, widths, subset, repeat, rng, rtol=1e-10) -> dict:
         closed=int(np.sum(res["closed"])),
         ok=bool(np.all(res["status"] == 0)),
         steps=float(np.mean(res["steps"])),
-        floor_agrees=bool(same.all()),
+        floor_differs=int(np.sum(~same)),
         dfl=dfl,
     )
 
@@ -282,7 +284,8 @@ def main() -> None:
             f"{r['ddm']:>9.1e}  {'ok' if r['ok'] else 'NOT OK'} (LSODA on {r['subset']})"
         )
         print(
-            f"{'':<12}floor closure verdicts agree: {r['floor_agrees']}, "
+            f"{'':<12}floor closure verdicts: {r['floor_differs']} of {r['n']} differ "
+            f"(grazing closures its grid steps over), "
             f"max |closure - floor| {r['dfl']:.1e} s (the floor ignores the contact)"
         )
 
