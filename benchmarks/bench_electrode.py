@@ -25,10 +25,9 @@ import os
 os.environ.setdefault("GSWITCH_THREADS", "1")  # per core: one kernel thread
 
 import argparse  # noqa: E402
-import statistics  # noqa: E402
-import time  # noqa: E402
 
 import numpy as np  # noqa: E402
+from bench_extended import _cpu  # noqa: E402  (its median CPU time of repeated calls)
 
 import gswitch  # noqa: E402
 from gswitch.electrode import Electrode  # noqa: E402
@@ -49,17 +48,6 @@ GRID = (
     (0.3, 10.0, 0.05),
     (1.0, 10.0, 0.05),
 )
-
-
-def _cpu(fn, repeat):
-    """Median CPU time [s] of ``repeat`` calls of ``fn``, and its last result."""
-    times = []
-    out = None
-    for _ in range(repeat):
-        t0 = time.process_time()
-        out = fn()
-        times.append(time.process_time() - t0)
-    return statistics.median(times), out
 
 
 def main() -> None:

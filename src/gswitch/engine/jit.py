@@ -368,6 +368,18 @@ if HAVE_NUMBA:
         return (math.sin(w * tau) if w != 0.0 else 0.0), (math.cos(w * tau) if w != 0.0 else 1.0)
 
     @jit_inline
+    def _forcing_rot(P, tau):
+        """``(al, be)``: the phase's forcing sinusoid ``S sin w(tau + t) + C cos w(tau + t)``
+        as ``al cos wt + be sin wt`` of the time ``t`` from ``tau`` (``al = S sin + C cos``,
+        ``be = S cos - C sin`` at ``w tau``; zero, and no sine taken, when ``S = C = 0``: after
+        a half-sine)."""
+        if P[4] == 0.0 and P[5] == 0.0:
+            return 0.0, 0.0
+        s0 = math.sin(P[6] * tau)
+        c0 = math.cos(P[6] * tau)
+        return _fma(P[4], s0, P[5] * c0), _fma(P[4], c0, -P[5] * s0)
+
+    @jit_inline
     def _eval_with(P, tau, sw, cw):
         """Displacement and velocity of the phase at ``tau``, given ``sw, cw`` of
         :func:`_forcing_sc` (two phases under the same forcing share them)."""
@@ -1047,15 +1059,7 @@ if HAVE_NUMBA:
         exact if ``pex``, else by the same series or table about the start (exact outside
         their reach), and the end's reference is returned last (the next step's)."""
         w = P[6]
-        # the forcing's sinusoid at tau + t as al cos wt + be sin wt (none after a half-sine:
-        # no sin, cos taken)
-        al = 0.0
-        be = 0.0
-        if P[4] != 0.0 or P[5] != 0.0:
-            s0 = math.sin(w * tau)
-            c0 = math.cos(w * tau)
-            al = _fma(P[4], s0, P[5] * c0)
-            be = _fma(P[4], c0, -P[5] * s0)
+        al, be = _forcing_rot(P, tau)
         im = 1.0 / m
         hv = h * v
         hh = h * h
@@ -1194,15 +1198,7 @@ if HAVE_NUMBA:
         :func:`_dval`, 18 set to 1. ``cs, ref``: as for :func:`_dop853`."""
         KS[12] = vn
         KS[28] = a1
-        w = P[6]
-        # the forcing's sinusoid at tau + t, al cos wt + be sin wt (none after a half-sine)
-        al = 0.0
-        be = 0.0
-        if P[4] != 0.0 or P[5] != 0.0:
-            s0 = math.sin(w * tau)
-            c0 = math.cos(w * tau)
-            al = _fma(P[4], s0, P[5] * c0)
-            be = _fma(P[4], c0, -P[5] * s0)
+        al, be = _forcing_rot(P, tau)
         im = 1.0 / m
         for st in range(13, 16):
             su = 0.0
