@@ -296,3 +296,37 @@ def test_power_table_is_never_used_outside_the_series_radius():
     contact.power_table(15.0, cs, T, 0)
     assert T[0] == 15.0 and np.isnan(T[1:]).all()
     assert np.isnan(contact.power_far(1.5, 1.0, cs, T, 0))
+
+
+@pytest.mark.parametrize(
+    "code, q, e",
+    [
+        (1, (1e5, 0.01, 0.0, 0.0), 1.0),  # Kelvin-Voigt (K, C), as the engine's 4-row
+        (2, (3.98e11, 2.2, 1e4, 1e-4), 2.2),  # ADAMS IMPACT (K, e, C_max, d_max)
+        (3, (1e9, 1.5, 0.45, 0.0), 1.5),  # Hunt-Crossley (K, n, alpha)
+    ],
+)
+def test_the_stages_force_parts_make_the_laws_force(code, q, e):
+    # the compiled engine's stages take each law as f0 + c1 pen' (contact.law_parts_near);
+    # the events and records take law_force_raw_near. Both are the one law: on random
+    # penetrations, rates and impact speeds they agree within 4 ulp of the larger of the
+    # terms (the two forms round the damping term's product in another order: ~2 ulp each)
+    from gswitch import contact
+
+    contact.compiled()
+    cs = contact.power_series(e)
+    T = np.full(2 + contact.POWER_TABLE, np.nan)
+    contact.power_table(e, cs, T, 2)
+    rng = np.random.default_rng(11)
+    for _ in range(300):
+        pen0 = 10.0 ** rng.uniform(-9.0, -4.0)
+        ref = contact.power_ref(pen0, cs)
+        pen = pen0 * (1.0 + rng.uniform(-0.05, 0.05))
+        x = (pen - pen0) * ref[0]
+        dv = rng.uniform(-2.0, 2.0)
+        vm = rng.choice([0.0, rng.uniform(0.01, 3.0)])
+        f0, c1 = contact.law_parts_near(code, q, pen, x, vm, ref, cs, T, 2, True)
+        f = contact.law_force_raw_near(code, q, pen, x, dv, vm, ref, cs, T, 2, True)
+        scale = max(abs(f0), abs(c1 * dv), np.finfo(float).tiny)
+        assert abs(f0 + c1 * dv - f) <= 4 * 2.0**-52 * scale, (pen, dv, vm)
+    assert contact.law_parts_near(code, q, -1e-9, 0.0, 1.0, ref, cs, T, 2, True) == (0.0, 0.0)
