@@ -308,9 +308,10 @@ def test_power_table_is_never_used_outside_the_series_radius():
 )
 def test_the_stages_force_parts_make_the_laws_force(code, q, e):
     # the compiled engine's stages take each law as f0 + c1 pen' (contact.law_parts_near);
-    # the events and records take law_force_raw_near. Both are the one law: on random
-    # penetrations, rates and impact speeds they agree within 4 ulp of the larger of the
-    # terms (the two forms round the damping term's product in another order: ~2 ulp each)
+    # the events and records take law_force_raw_near. Both are the one law, written once as
+    # its parts and put together in one place (contact._affine): on random penetrations,
+    # rates and impact speeds the parts give the force bit for bit (the stages then fuse the
+    # sum, within half an ulp of it)
     from gswitch import contact
 
     contact.compiled()
@@ -327,6 +328,5 @@ def test_the_stages_force_parts_make_the_laws_force(code, q, e):
         vm = rng.choice([0.0, rng.uniform(0.01, 3.0)])
         f0, c1 = contact.law_parts_near(code, q, pen, x, vm, ref, cs, T, 2, True)
         f = contact.law_force_raw_near(code, q, pen, x, dv, vm, ref, cs, T, 2, True)
-        scale = max(abs(f0), abs(c1 * dv), np.finfo(float).tiny)
-        assert abs(f0 + c1 * dv - f) <= 4 * 2.0**-52 * scale, (pen, dv, vm)
+        assert f0 + c1 * dv == f, (pen, dv, vm)
     assert contact.law_parts_near(code, q, -1e-9, 0.0, 1.0, ref, cs, T, 2, True) == (0.0, 0.0)

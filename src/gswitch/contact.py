@@ -271,9 +271,21 @@ def _impact_damping(q, pen):
     return q[2] * x * x * (3.0 - 2.0 * x)
 
 
+def _impact_parts(q, pen, pe):
+    # P = max(0, K pen^e + STEP(pen, 0, 0, d_max, C_max) pen'), pe = pen^e, pen > 0: the force
+    # at zero rate and its slope in the rate (every law here is affine in pen': _affine)
+    return q[0] * pe, _impact_damping(q, pen)
+
+
+def _affine(f0, c1, dv):
+    # a law's force from its parts (_impact_parts, ...): f0 + c1 pen', the one place the
+    # parts are put together (the compiled stages fuse it: jit._stage8)
+    return f0 + c1 * dv
+
+
 def _impact_at(q, pen, dv, pe):
-    # P = max(0, K pen^e + STEP(pen, 0, 0, d_max, C_max) pen'), pe = pen^e, pen > 0
-    return q[0] * pe + _impact_damping(q, pen) * dv
+    f0, c1 = _impact_parts(q, pen, pe)
+    return _affine(f0, c1, dv)
 
 
 def _impact(q, pen, dv, vm):
@@ -282,13 +294,16 @@ def _impact(q, pen, dv, vm):
     return _impact_at(q, pen, dv, _power(pen, q[1]))
 
 
+def _hertz_hysteresis_parts(q, vm, pe):
+    # q = (K, n, alpha): P = max(0, K pen^n (1 + alpha pen'/v-)) = f0 + f0 (alpha / v-) pen',
+    # f0 = K pen^n; v- <= 0: no damping term; pe = pen^n, pen > 0
+    f0 = q[0] * pe
+    return f0, (f0 * (q[2] / vm) if vm > 0.0 else 0.0)
+
+
 def _hertz_hysteresis_at(q, pen, dv, vm, pe):
-    # q = (K, n, alpha): P = max(0, K pen^n (1 + alpha pen'/v-)); v- <= 0: no damping term;
-    # pe = pen^n, pen > 0
-    f = q[0] * pe
-    if vm > 0.0:
-        f *= 1.0 + q[2] * dv / vm
-    return f
+    f0, c1 = _hertz_hysteresis_parts(q, vm, pe)
+    return _affine(f0, c1, dv)
 
 
 def _hertz_hysteresis(q, pen, dv, vm):
@@ -297,11 +312,16 @@ def _hertz_hysteresis(q, pen, dv, vm):
     return _hertz_hysteresis_at(q, pen, dv, vm, _power(pen, q[1]))
 
 
-def _kelvin_voigt(q, pen, dv, vm):
+def _kelvin_voigt_parts(q, pen):
     # q = (K, C): P = max(0, K pen + C pen')
+    return q[0] * pen, q[1]
+
+
+def _kelvin_voigt(q, pen, dv, vm):
     if pen <= 0.0:
         return 0.0
-    return q[0] * pen + q[1] * dv
+    f0, c1 = _kelvin_voigt_parts(q, pen)
+    return _affine(f0, c1, dv)
 
 
 def law_force_raw(code, q, pen, dv, vm):
@@ -339,17 +359,16 @@ def law_parts_near(code, q, pen, x, vm, ref, cs, T, o, exact):
     rate (``(f0, c1)`` [N, N s/m]: every law here is affine in ``pen'``, the force ``f0 + c1
     pen'``), for the compiled engine's stages: their rate is the last to be known, and the
     force then one fused multiply-add away. The same arguments as :func:`law_force_raw_near`
-    (no rate); ``(0, 0)`` at ``pen <= 0``."""
+    (no rate); ``(0, 0)`` at ``pen <= 0``. Each law's parts are written once, in its
+    ``_parts`` function, which the force functions also put together (:func:`_affine`)."""
     if pen <= 0.0:
         return 0.0, 0.0
     if code == 2:
-        return q[0] * power_near(pen, x, ref, cs, T, o, exact), _impact_damping(q, pen)
+        return _impact_parts(q, pen, power_near(pen, x, ref, cs, T, o, exact))
     if code == 3:
-        f0 = q[0] * power_near(pen, x, ref, cs, T, o, exact)
-        # K pen^n (1 + alpha pen' / v-) = f0 + f0 (alpha / v-) pen' (no damping at v- <= 0)
-        return f0, (f0 * (q[2] / vm) if vm > 0.0 else 0.0)
+        return _hertz_hysteresis_parts(q, vm, power_near(pen, x, ref, cs, T, o, exact))
     if code == 1:
-        return q[0] * pen, q[1]
+        return _kelvin_voigt_parts(q, pen)
     return 0.0, 0.0
 
 
@@ -422,10 +441,14 @@ _FORCE_FUNCTIONS = (
     "_estrin10",
     "power_far",
     "power_near",
+    "_affine",
+    "_kelvin_voigt_parts",
     "_kelvin_voigt",
     "_impact_damping",
+    "_impact_parts",
     "_impact_at",
     "_impact",
+    "_hertz_hysteresis_parts",
     "_hertz_hysteresis_at",
     "_hertz_hysteresis",
     "law_force_raw",
