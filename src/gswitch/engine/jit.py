@@ -352,15 +352,8 @@ if HAVE_NUMBA:
     @jit_inline
     def _eval(P, tau):
         """Displacement and velocity of the phase at ``tau``."""
-        u, v, _, _ = _eval_sc(P, tau)
-        return u, v
-
-    @jit_inline
-    def _eval_sc(P, tau):
-        """Displacement, velocity and ``sin, cos`` of the forcing phase ``w tau``."""
         sw, cw = _forcing_sc(P[6], tau)
-        u, v = _eval_with(P, tau, sw, cw)
-        return u, v, sw, cw
+        return _eval_with(P, tau, sw, cw)
 
     @jit_inline
     def _forcing_sc(w, tau):
