@@ -4,10 +4,13 @@ Run on demand (not collected by pytest)::
 
     python benchmarks/bench_extended.py [--n 2000] [--subset 10] [--repeat 5] [--only NAME]
 
-(``--only electrode``: only the rows whose name contains ``NAME``; the same cases.)
+(``--only electrode``: only the rows whose name contains ``NAME``; the same cases.
+``--by-contacts``: also the compliant-electrode cases in groups by their contact count, each
+group on both engines: a case's cost against the contacts its physics makes.)
 
 Three pairs, each timed in the same process, per core (``GSWITCH_THREADS=1``, set before
-import), CPU time of the process (``time.process_time``), medians of ``repeat`` runs:
+import), CPU time of the process (``time.process_time``), medians of ``repeat`` runs, the two
+sides of a pair alternated:
 
 - **Compliant electrode vs rigid**: the PF-1 as published (Cui et al., Micromachines 2025, 16,
   459: m = 0.067 g, k = 48 N/m, gap 0.53 mm), Kelvin-Voigt contact K = 1e5 N/m, C = 0.01 N s/m,
@@ -63,6 +66,19 @@ def _cpu(fn, repeat):
         out = fn()
         times.append(time.process_time() - t0)
     return statistics.median(times), out
+
+
+def _cpu_pair(fa, fb, repeat):
+    """Median CPU times [s] of ``repeat`` calls of ``fa`` and of ``fb``, alternated (the
+    host's drift falls on both alike), and their last results: ``(ta, ra, tb, rb)``."""
+    ta, tb = [], []
+    ra = rb = None
+    for _ in range(repeat):
+        t, ra = _cpu(fa, 1)
+        ta.append(t)
+        t, rb = _cpu(fb, 1)
+        tb.append(t)
+    return statistics.median(ta), ra, statistics.median(tb), rb
 
 
 def _pairs(n, rng):
@@ -136,9 +152,15 @@ def main() -> None:
     ap.add_argument(
         "--only", default="", help="run only the rows whose name contains this (e.g. electrode)"
     )
+    ap.add_argument(
+        "--by-contacts",
+        action="store_true",
+        help="also time the compliant-electrode cases in groups by their contact count",
+    )
     a = ap.parse_args()
     rng = np.random.default_rng(2026)
     pairs = [p for p in _pairs(a.n, rng) if a.only in p[0]]
+    groups = None
     for _, _, base_inp, ext_inp in pairs:  # compile outside the timing
         jit.run(prepare_small(base_inp))
         jit_extended.run(_subset(ext_inp, np.arange(2)))
@@ -150,8 +172,9 @@ def main() -> None:
     )
     print("|" + "|".join("-" * w for w in (22, 12, 19, 12, 8, 12, 15, 16, 15)) + "|")
     for name, bname, base_inp, ext_inp in pairs:
-        tb, bres = _cpu(lambda b=base_inp: jit.run(b), a.repeat)
-        te, res = _cpu(lambda e=ext_inp: jit_extended.run(e), a.repeat)
+        tb, bres, te, res = _cpu_pair(
+            lambda b=base_inp: jit.run(b), lambda e=ext_inp: jit_extended.run(e), a.repeat
+        )
         idx = rng.choice(a.n, a.subset, replace=False)
         sub = _subset(ext_inp, idx)
         tr, ref = _cpu(lambda s=sub: extended.run(s), 1)
@@ -166,13 +189,51 @@ def main() -> None:
             f" | {tr / a.subset * 1e3:>11.0f} ms"
             f" | {tr / a.subset / (te / a.n):>12.0f}x |  (closure vs reference: {worst:.1e} s)"
         )
+        if a.by_contacts and name == "compliant electrode":
+            groups = (base_inp, ext_inp, res["n_contacts"], bres["n_contacts"])
+    if a.by_contacts and groups is not None:
+        _by_contacts(*groups, a.repeat)
+
+
+def _by_contacts(rigid, compliant, nc_e, nc_r, repeat, least=100):
+    """The compliant-electrode cases in groups by their contact count (at least ``least``
+    cases), each group timed on both engines in this process (alternated, medians of
+    ``repeat``): what a case costs against the contacts its physics makes. A call's fixed cost
+    (~0.17 ms compliant, ~0.05 ms rigid, measured on 1-10 cases) is spread over at least
+    ``least`` cases."""
+    print()
+    print("compliant-electrode cases by their contact count (the same cases on each engine)")
+    print(
+        f"| {'contacts':>8} | {'cases':>5} | {'compliant':>10} | {'rigid':>10} | "
+        f"{'rigid contacts':>14} | {'ratio':>6} |"
+    )
+    print("|" + "|".join("-" * w for w in (10, 7, 12, 12, 16, 8)) + "|")
+    for c in np.unique(nc_e):
+        idx = np.flatnonzero(nc_e == c)
+        if idx.size < least:
+            continue
+        sub_e = _subset(compliant, idx)
+        sub_r = _rigid_subset(rigid, idx)
+        te, _, tr, _ = _cpu_pair(
+            lambda s=sub_e: jit_extended.run(s), lambda s=sub_r: jit.run(s), repeat
+        )
+        pe = te / idx.size
+        pr = tr / idx.size
+        print(
+            f"| {c:>8d} | {idx.size:>5d} | {pe * 1e6:>7.2f} us | {pr * 1e6:>7.2f} us | "
+            f"{np.mean(nc_r[idx]):>14.2f} | {pe / pr:>6.2f} |"
+        )
 
 
 def prepare_small(inp):
     """The first two cases of a rigid batch (compiles the kernel outside the timing)."""
+    return _rigid_subset(inp, np.arange(2))
+
+
+def _rigid_subset(inp, idx):
+    """The cases ``idx`` of a rigid batch."""
     import dataclasses
 
-    idx = np.arange(2)
     return dataclasses.replace(
         inp,
         **{
