@@ -115,20 +115,8 @@ def _pairs(n, rng):
 
 
 def _subset(inp, idx):
-    """The cases ``idx`` of an extended batch."""
-    import dataclasses
-
-    b = inp.base
-    base = dataclasses.replace(
-        b,
-        **{
-            k: getattr(b, k)[idx]
-            for k in ("mass", "stiffness", "damping", "gap", "preload", "gain", "back_stop")
-        },
-        forcing=b.forcing.take(idx),
-        horizon=b.horizon[idx],
-        contact={k: np.broadcast_to(v, b.mass.shape)[idx] for k, v in b.contact.items()},
-    )
+    """The cases ``idx`` of an extended batch (its rigid base: :func:`_rigid_subset`)."""
+    base = _rigid_subset(inp.base, idx)
 
     def sub(d):
         if d is None:
