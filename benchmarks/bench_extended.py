@@ -179,7 +179,7 @@ def main() -> None:
         )
         if a.by_contacts and name == "compliant electrode":
             groups = (base_inp, ext_inp, res["n_contacts"], bres["n_contacts"])
-    if a.by_contacts and groups is not None:
+    if groups is not None:  # set only with --by-contacts
         _by_contacts(*groups, a.repeat)
 
 
